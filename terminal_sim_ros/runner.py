@@ -19,7 +19,7 @@ from numba import njit
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import AeroArrays
-from terminal_sim_ros.core.errors import NumericalError
+from terminal_sim_ros.core.errors import ConfigError, NumericalError
 from terminal_sim_ros.core.integrator import step
 from terminal_sim_ros.core.metrics import summarize
 from terminal_sim_ros.core.model import derivatives
@@ -37,11 +37,13 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
              dt: float, n_steps: int, hold_after_stop_s: float, y: Arr, events: Arr,
              n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, wparams: Arr,
              wstate: Arr, wout: Arr, pilot_on: bool, pparams: Arr, pstate: Arr,
-             mode_events: Arr) -> tuple[int, int, int]:
+             mode_events: Arr, substeps: int) -> tuple[int, int, int]:
     """Run up to ``n_steps``; each row of ``hist`` is t, x, act, y, env, cmd at a step's start.
 
-    With ``pilot_on`` the pilot law sets the commands before every step from the state and
-    the outputs of the previous step; each change of its mode is a row (time, mode) of
+    Every ``substeps`` steps (one control period) the wind model is evaluated at the
+    airplane and, with ``pilot_on``, the pilot law sets the commands from the state and the
+    outputs of the previous step; both hold over the period (the node graph does the same
+    exchange once per period). Each change of the pilot's mode is a row (time, mode) of
     ``mode_events``. Ends ``hold_after_stop_s`` after the first stop event (negative:
     never). Returns the steps taken (-1 - k on a NaN at step k), the count of events and
     the count of mode changes.
@@ -57,21 +59,23 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     taken = n_steps
     mode = -1
     n_modes = 0
+    dt_ctrl = dt * substeps
     for k in range(n_steps):
-        wind_step(wparams, wstate, t, x, -x[2], y[L.Y_AIRSPEED_MPS], dt if k > 0 else 0.0,
-                  wout)
-        for i in range(L.N_ENV):
-            env[i] = wout[i]
-        if k == 0:
-            # outputs of the initial state in the initial wind (the pilot reads them)
-            derivatives(x, act, env, p, aero, work[0:nx], y, True)
-        if pilot_on:
-            new_mode = pilot_step(pparams, pstate, t, dt, x, y, act, cmd)
-            if new_mode != mode and n_modes < mode_events.shape[0]:
-                mode_events[n_modes, 0] = t
-                mode_events[n_modes, 1] = new_mode
-                n_modes += 1
-            mode = new_mode
+        if k % substeps == 0:
+            wind_step(wparams, wstate, t, x, -x[2], y[L.Y_AIRSPEED_MPS],
+                      dt_ctrl if k > 0 else 0.0, wout)
+            for i in range(L.N_ENV):
+                env[i] = wout[i]
+            if k == 0:
+                # outputs of the initial state in the initial wind (the pilot reads them)
+                derivatives(x, act, env, p, aero, work[0:nx], y, True)
+            if pilot_on:
+                new_mode = pilot_step(pparams, pstate, t, dt_ctrl, x, y, act, cmd)
+                if new_mode != mode and n_modes < mode_events.shape[0]:
+                    mode_events[n_modes, 0] = t
+                    mode_events[n_modes, 1] = new_mode
+                    n_modes += 1
+                mode = new_mode
         hist[k, 0] = t
         hist[k, 1:1 + nx] = x
         before = n_events
@@ -109,6 +113,12 @@ class RunResult:
     summary: dict[str, Any]
     trim: TrimResult | None
     dt_s: float
+    substeps: int = 1                  # integration steps per control period
+
+    @property
+    def control_period_s(self) -> float:
+        """How often wind and pilot were evaluated (and a live graph would publish)."""
+        return self.dt_s * self.substeps
 
 
 def make_simulation(scn: Scenario, dt_s: float | None = None) -> tuple[Simulation,
@@ -124,6 +134,10 @@ def run_scenario(scn: Scenario, dt_s: float | None = None,
     """Run a scenario offline and summarize it."""
     sim, tr = make_simulation(scn, dt_s)
     dt = sim.dt_s
+    try:
+        substeps = scn.run.substeps(dt)
+    except ValueError as err:
+        raise ConfigError(scn.source, 'run.control_period_s', str(err)) from None
     duration = duration_s if duration_s is not None else scn.run.duration_s
     n_steps = int(math.ceil(duration / dt - 1e-9))
     wparams = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
@@ -132,12 +146,13 @@ def run_scenario(scn: Scenario, dt_s: float | None = None,
     hist = np.zeros((n_steps + 1, sim.history_width() + L.N_ACT))
     pilot_on, pparams, pstate = pilot_arrays(scn, sim, tr)
     mode_events = np.zeros((256, 2))
-    _warm_up(sim, hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events)
+    _warm_up(sim, hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events,
+             substeps)
     t0 = time.perf_counter()
     taken, n_ev, n_modes = run_loop(
         sim.x, sim.act, sim.cmd, sim.env, sim.p, sim.aero_arrays, sim.time_s, dt, n_steps,
         scn.run.stop_hold_s, sim.y, sim.events, sim.n_events, sim.peaks, sim.work, sim.ywork,
-        hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events)
+        hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events, substeps)
     wall = time.perf_counter() - t0
     if taken < 0:
         raise NumericalError(f'{scn.name}: the state became NaN at step {-taken - 1}')
@@ -150,17 +165,19 @@ def run_scenario(scn: Scenario, dt_s: float | None = None,
         summary['pilot_modes'] = [{'time_s': float(mode_events[i, 0]),
                                    'mode': MODE_NAMES.get(int(mode_events[i, 1]), '?')}
                                   for i in range(n_modes)]
-    return RunResult(scn, h, summary, tr, dt)
+    summary['control_period_s'] = dt * substeps
+    return RunResult(scn, h, summary, tr, dt, substeps)
 
 
 def _warm_up(sim: Simulation, hist: Arr, wparams: Arr, wstate: Arr, wout: Arr,
-             pilot_on: bool, pparams: Arr, pstate: Arr, mode_events: Arr) -> None:
+             pilot_on: bool, pparams: Arr, pstate: Arr, mode_events: Arr,
+             substeps: int) -> None:
     """Compile (or load from the cache) the loop on copies, so wall times exclude it."""
     c = np.copy
     run_loop(c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p, sim.aero_arrays,
              sim.time_s, sim.dt_s, 0, -1.0, c(sim.y), c(sim.events), 0, c(sim.peaks),
              c(sim.work), c(sim.ywork), c(hist[:1]), wparams, c(wstate), c(wout), pilot_on,
-             pparams, c(pstate), c(mode_events))
+             pparams, c(pstate), c(mode_events), substeps)
 
 
 def pilot_arrays(scn: Scenario, sim: Simulation, tr: TrimResult | None

@@ -67,11 +67,37 @@ class GroundStart:
 
 @dataclass(frozen=True, slots=True)
 class RunSettings:
-    """Step, duration and when to end after the stop."""
+    """Step, control period, duration and when to end after the stop.
+
+    ``dt_s`` is the integration step; ``control_period_s`` (a whole multiple of it) is how
+    often the wind model and the pilot are evaluated and, in the node graph, how often the
+    dynamics node publishes the state and takes a command (zero-order hold in between).
+    ``None`` means every step.
+    """
 
     dt_s: float = 0.005
     duration_s: float = 60.0
     stop_hold_s: float = -1.0          # end this long after the stop; negative: never
+    control_period_s: float | None = None
+
+    def period_s(self, dt_s: float | None = None) -> float:
+        """The control period for an integration step ``dt_s`` (default: the scenario's)."""
+        return self.control_period_s if self.control_period_s is not None else (
+            dt_s or self.dt_s)
+
+    def substeps(self, dt_s: float | None = None) -> int:
+        """Integration steps per control period.
+
+        Raises:
+            ValueError: the control period is not a whole multiple of the step.
+        """
+        dt = dt_s or self.dt_s
+        ratio = self.period_s(dt) / dt
+        n = int(round(ratio))
+        if n < 1 or abs(ratio - n) > 1e-6:
+            raise ValueError(f'the control period {self.period_s(dt)} s is not a whole '
+                             f'multiple of the step {dt} s')
+        return n
 
 
 @dataclass(frozen=True)
@@ -174,7 +200,14 @@ def load_scenario(path_or_name: str | Path) -> Scenario:
         dt_s=rs.get_float('dt_s', 0.005, min_value=1e-4, max_value=0.05),
         duration_s=rs.get_float('duration_s', 60.0, positive=True, max_value=3600.0),
         stop_hold_s=rs.get_float('stop_hold_s', -1.0, min_value=-1.0),
+        control_period_s=(rs.get_float('control_period_s', 0.02, min_value=1e-4,
+                                       max_value=0.1)
+                          if rs.has('control_period_s') else None),
     )
+    try:
+        run.substeps()
+    except ValueError as err:
+        raise rs.error('control_period_s', str(err)) from None
     rs.done()
     sec.done()
     try:

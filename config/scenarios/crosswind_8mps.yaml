@@ -25,4 +25,4 @@ controls:
   pilot:
     crosswind: {technique: wing_low}
     approach: {glide_path_deg: 3.0, aim_point_x_m: 150.0}
-run: {dt_s: 0.005, duration_s: 90.0, stop_hold_s: 2.0}
+run: {dt_s: 0.005, control_period_s: 0.02, duration_s: 90.0, stop_hold_s: 2.0}

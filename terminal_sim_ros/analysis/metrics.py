@@ -269,15 +269,20 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
 
 
 # --- the two sources ---------------------------------------------------------------------------
-def offline_columns(h: History) -> dict[str, Arr]:
+def offline_columns(h: History, every: int = 1) -> dict[str, Arr]:
     """``History.columns()`` plus the body-axis tire forces ``<leg>_force_{x,y,z}_body_n``
     (what ``/gear/<leg>/wrench`` carries), so the offline run has every column
     :func:`analyze` reads from a bag.
+
+    ``every``: keep every n-th row, the rows a bag of the run holds (one a control period,
+    ``RunResult.substeps``).
     """
     cols = h.columns()
     for leg in h.leg_names:
         for k, a in enumerate('xyz'):
             cols[f'{leg}_force_{a}_body_n'] = h.leg(leg, L.YL_FORCE_BODY_N + k)
+    if every > 1:
+        cols = {k: v[::every] for k, v in cols.items()}
     return cols
 
 

@@ -86,6 +86,14 @@ class Rows:
             c = np.broadcast_to(np.asarray(cmd, dtype=np.float64), h.act.shape)
         return Rows(h.time_s, h.x, h.act, h.y, h.env, c)
 
+    def every(self, n: int) -> Rows:
+        """Every ``n``-th row from the first (one a control period, as a live graph sends)."""
+        if n <= 1:
+            return self
+        c = None if self.cmd is None else self.cmd[::n]
+        return Rows(self.time_s[::n], self.x[::n], self.act[::n], self.y[::n], self.env[::n],
+                    c)
+
     @staticmethod
     def from_simulation(sim: Simulation) -> Rows:
         """The one current row of a stepping :class:`Simulation` (what a live node sends).

@@ -1,7 +1,8 @@
 """The bag of an offline run: what a live graph recording the same run would write.
 
 Same topics, types, frames and QoS as the nodes (:mod:`terminal_sim_ros.bag.topics`), one
-message per topic per simulation step (the dynamics node publishes every step), stamps,
+message per topic per control period (the dynamics node publishes the state at the start of
+every period, ``RunResult.control_period_s``; by default every step), stamps,
 log and publish times in simulation time (ns). ``/autoland/mode`` carries the pilot's mode
 changes when a pilot flies. ``/controls/command`` carries the commands in force: the held
 initial commands when the controls are fixed, else the run's recorded commands
@@ -70,7 +71,7 @@ def write_run_bag(result: RunResult, path: str | os.PathLike[str], *,
     scn = result.scenario
     cmd = run_commands(result)
     modes = result.summary.get('pilot_modes')
-    rows = Rows.from_history(h, cmd)
+    rows = Rows.from_history(h, cmd).every(result.substeps)
     specs = T.contract(h.leg_names, h.point_names, command=cmd is not None,
                        mode=modes is not None)
     fields = topic_fields(rows, pack_params(scn.aircraft, scn.options), h.leg_names,
@@ -80,7 +81,8 @@ def write_run_bag(result: RunResult, path: str | os.PathLike[str], *,
     events = [(int(stamp_ns(m['time_s'])), T.MODE, string_message(m['mode']))
               for m in (modes or [])]
     custom = {'source': 'terminal-sim offline run', 'scenario': scn.name,
-              'scenario_file': scn.source, 'dt_s': repr(result.dt_s)}
+              'scenario_file': scn.source, 'dt_s': repr(result.dt_s),
+              'control_period_s': repr(result.control_period_s)}
     with BagWriter(path, chunk_size=chunk_size, custom_data=custom) as bag:
         for s in specs:
             bag.add_topic(s.name, s.msgtype, qos=s.qos)

@@ -43,7 +43,7 @@ def bag_path(run: RunResult, tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture(scope='module')
 def both(run: RunResult, bag_path: Path) -> tuple[Analysis, Analysis]:
     h = run.history
-    offline = analyze(offline_columns(h), h.leg_names, h.point_names)
+    offline = analyze(offline_columns(h, run.substeps), h.leg_names, h.point_names)
     cols, legs, points = bag_columns(read_bag(bag_path))
     assert set(legs) == set(h.leg_names) and set(points) == set(h.point_names)
     return offline, analyze(cols, h.leg_names, h.point_names)
