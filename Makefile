@@ -9,9 +9,17 @@ PYTEST_ARGS ?=
 
 ifdef ROS_DISTRO
 VENV_FLAGS := --system-site-packages
+ROS_REQS :=
 else
 VENV_FLAGS :=
+ROS_REQS := -r requirements-ros.txt
 endif
+
+# DDS stays on this machine: every rclpy process we start discovers on localhost only, and
+# the test suite runs in a private network namespace with only loopback (root: unshare -n;
+# otherwise an unprivileged user namespace, unshare -rn).
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+ISOLATE := $(shell if [ "$$(id -u)" = 0 ]; then echo 'unshare -n'; else echo 'unshare -rn'; fi)
 
 .PHONY: demo test install bench clean-cache aero-db
 
@@ -19,8 +27,8 @@ $(PY):
 	python3 -m venv $(VENV_FLAGS) $(VENV)
 	$(PY) -m pip install --upgrade pip setuptools wheel
 
-$(STAMP): $(PY) setup.py requirements.txt requirements-dev.txt
-	$(PY) -m pip install -r requirements.txt -r requirements-dev.txt
+$(STAMP): $(PY) setup.py requirements.txt requirements-dev.txt requirements-ros.txt
+	$(PY) -m pip install -r requirements.txt -r requirements-dev.txt $(ROS_REQS)
 	$(PY) -m pip install -e . --no-deps
 	touch $(STAMP)
 
@@ -30,7 +38,7 @@ demo: $(STAMP)
 	$(VENV)/bin/terminal-sim sim calm_no_flare
 
 test: $(STAMP)
-	$(PY) -m pytest -q $(PYTEST_ARGS)
+	TERMINAL_SIM_REQUIRE_NETNS=1 $(ISOLATE) sh -c 'ip link set lo up && exec $(PY) -m pytest -q $(PYTEST_ARGS)'
 
 bench: $(STAMP)
 	$(PY) bench/bench_step.py

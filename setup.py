@@ -5,6 +5,8 @@ from glob import glob
 from setuptools import find_packages, setup
 
 PACKAGE = 'terminal_sim_ros'
+# the graph's nodes: `ros2 run terminal_sim_ros <node>` (lib/terminal_sim_ros/<node>)
+NODES = ('dynamics_node', 'wind_node', 'autoland_node', 'recorder_node', 'replay_node')
 
 setup(
     name=PACKAGE,
@@ -17,6 +19,8 @@ setup(
         (f'share/{PACKAGE}/config/aircraft', glob('config/aircraft/*.yaml')),
         (f'share/{PACKAGE}/config/scenarios', glob('config/scenarios/*.yaml')),
         (f'share/{PACKAGE}/config/sweeps', glob('config/sweeps/*.yaml')),
+        (f'share/{PACKAGE}/config/ros', glob('config/ros/*.yaml')),
+        (f'share/{PACKAGE}/launch', glob('launch/*.launch.py')),
     ],
     install_requires=['numpy', 'numba', 'scipy', 'pyyaml'],
     zip_safe=False,
@@ -28,6 +32,7 @@ setup(
     entry_points={
         'console_scripts': [
             'terminal-sim = terminal_sim_ros.cli:main',
+        ] + [f'{node} = {PACKAGE}.nodes.{node}:main' for node in NODES] + [
         ],
     },
 )

@@ -1,0 +1,263 @@
+"""What every node of the graph shares: environment, QoS, parameters, diagnostics, main loop.
+
+Each node is a thin rclpy adapter over the core (``core/``, ``wind/``, ``pilot/`` import no
+ROS module); this module is the one place that knows how a node of ours starts, declares
+its parameters, reports its health on ``/diagnostics`` and stops.
+
+- :func:`prepare_environment`: ``AMENT_PREFIX_PATH`` gets the interpreter's prefix (the
+  wheels install ``share/`` there) and ``ROS_AUTOMATIC_DISCOVERY_RANGE`` defaults to
+  ``LOCALHOST`` so DDS traffic stays on this machine unless the user asks otherwise.
+- :class:`ParamSpec` / :func:`declare_parameters`: declared, described, range-checked
+  parameters; a bad value is a :class:`NodeConfigError` naming the parameter.
+- :class:`Diagnostics`: a node's status (level, message) and counters, published as
+  diagnostic_msgs/DiagnosticArray on ``/diagnostics`` (1 Hz by default and on demand).
+- :func:`run_node`: ``main()`` of every console script: init, one SingleThreadedExecutor,
+  SIGINT/SIGTERM handled by us (the node's ``close()`` always runs, e.g. the recorder
+  closes its bag), exit code from the node.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from terminal_sim_ros.bag import topics as T
+
+if TYPE_CHECKING:
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile
+
+DIAGNOSTICS = '/diagnostics'
+HARDWARE_ID = 'terminal_sim_ros'
+
+# exit codes of our nodes
+EXIT_OK = 0
+EXIT_CONFIG = 2          # bad parameter or data file
+EXIT_TIMEOUT = 3         # lockstep: the answering command did not come
+EXIT_FAILED = 4          # the run failed (numerical error, ...)
+
+
+class NodeConfigError(Exception):
+    """A parameter or data file a node was given is unusable (the message names it)."""
+
+
+def prepare_environment(environ: dict[str, str] | None = None) -> dict[str, str]:
+    """Make the ROS environment usable from a plain venv; returns the (modified) mapping.
+
+    ``AMENT_PREFIX_PATH`` gains ``sys.prefix`` when the wheels' ``share/ament_index`` lives
+    there; ``ROS_AUTOMATIC_DISCOVERY_RANGE`` is ``LOCALHOST`` unless already set.
+    """
+    env = os.environ if environ is None else environ
+    prefix = sys.prefix
+    if (Path(prefix) / 'share' / 'ament_index').is_dir():
+        parts = [p for p in env.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
+        if prefix not in parts:
+            parts.append(prefix)
+        env['AMENT_PREFIX_PATH'] = os.pathsep.join(parts)
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    return env
+
+
+def qos_profile(qos: T.Qos) -> QoSProfile:
+    """The rclpy profile of a contract QoS (keep_last ``depth``)."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    rel = (ReliabilityPolicy.RELIABLE if qos.reliability is T.Reliability.RELIABLE
+           else ReliabilityPolicy.BEST_EFFORT)
+    dur = (DurabilityPolicy.TRANSIENT_LOCAL if qos.durability is T.Durability.TRANSIENT_LOCAL
+           else DurabilityPolicy.VOLATILE)
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=qos.depth, reliability=rel,
+                      durability=dur)
+
+
+# --- parameters ---------------------------------------------------------------------------
+@dataclass(frozen=True, slots=True)
+class ParamSpec:
+    """One declared parameter: name, default (its type is the parameter's type), meaning,
+    and for numbers an inclusive range; ``choices`` for strings.
+    """
+
+    name: str
+    default: Any
+    description: str
+    min_value: float | None = None
+    max_value: float | None = None
+    choices: tuple[str, ...] = ()
+    read_only: bool = True
+
+
+def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
+    """Declare ``specs`` on ``node`` with descriptors and ranges; return the checked values.
+
+    Raises:
+        NodeConfigError: a value has the wrong type, is outside its range or not a choice.
+    """
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+    values: dict[str, Any] = {}
+    for s in specs:
+        desc = ParameterDescriptor(description=s.description, read_only=s.read_only)
+        is_bool = isinstance(s.default, bool)
+        if not is_bool and isinstance(s.default, int) and (s.min_value is not None
+                                                           or s.max_value is not None):
+            desc.integer_range = [IntegerRange(
+                from_value=int(s.min_value if s.min_value is not None else -2**63),
+                to_value=int(s.max_value if s.max_value is not None else 2**63 - 1), step=0)]
+        elif isinstance(s.default, float) and (s.min_value is not None
+                                               or s.max_value is not None):
+            desc.floating_point_range = [FloatingPointRange(
+                from_value=float(s.min_value if s.min_value is not None else -1e308),
+                to_value=float(s.max_value if s.max_value is not None else 1e308), step=0.0)]
+        if s.choices:
+            desc.additional_constraints = 'one of: ' + ', '.join(s.choices)
+        try:
+            value = node.declare_parameter(s.name, s.default, desc).value
+        except (InvalidParameterTypeException, InvalidParameterValueException) as err:
+            raise NodeConfigError(f'parameter {s.name}: {err}') from None
+        values[s.name] = check_value(s, value)
+    return values
+
+
+def check_value(spec: ParamSpec, value: Any) -> Any:
+    """``value`` checked against ``spec`` (type, range, choices); ints widen to floats.
+
+    Raises:
+        NodeConfigError: naming the parameter and what is wrong.
+    """
+    want = type(spec.default)
+    if want is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if not isinstance(value, want) or (want is not bool and isinstance(value, bool)):
+        raise NodeConfigError(f'parameter {spec.name}: expected {want.__name__}, '
+                              f'got {value!r}')
+    if isinstance(value, float) and value != value:
+        raise NodeConfigError(f'parameter {spec.name}: NaN is not allowed')
+    if spec.min_value is not None and value < spec.min_value:
+        raise NodeConfigError(f'parameter {spec.name}: {value!r} is below {spec.min_value}')
+    if spec.max_value is not None and value > spec.max_value:
+        raise NodeConfigError(f'parameter {spec.name}: {value!r} is above {spec.max_value}')
+    if spec.choices and value not in spec.choices:
+        raise NodeConfigError(f'parameter {spec.name}: {value!r} is not one of '
+                              f'{", ".join(spec.choices)}')
+    return value
+
+
+# --- diagnostics --------------------------------------------------------------------------
+class Diagnostics:
+    """A node's health and counters on ``/diagnostics``.
+
+    ``level`` is diagnostic_msgs/DiagnosticStatus OK (0), WARN (1), ERROR (2) or STALE (3);
+    counters are integers or floats shown as key/value pairs in insertion order; ``extra``
+    are string pairs (e.g. a run summary).
+    """
+
+    OK, WARN, ERROR, STALE = 0, 1, 2, 3
+
+    def __init__(self, node: Node, period_s: float = 1.0) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        self._node = node
+        self.name = node.get_fully_qualified_name().lstrip('/')
+        self.level = self.OK
+        self.message = 'starting'
+        self.counters: dict[str, int | float] = {}
+        self.extra: dict[str, str] = {}
+        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS,
+                                          qos_profile(T.SENSOR_QOS))
+        self._timer = node.create_timer(period_s, self.publish) if period_s > 0 else None
+
+    def count(self, key: str, n: int = 1) -> None:
+        """Add ``n`` to counter ``key``."""
+        self.counters[key] = int(self.counters.get(key, 0)) + n
+
+    def set(self, level: int, message: str) -> None:
+        """Set the status."""
+        self.level = level
+        self.message = message
+
+    def publish(self) -> None:
+        """Publish the status now."""
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        st = DiagnosticStatus(level=bytes([self.level]), name=self.name,
+                              message=self.message, hardware_id=HARDWARE_ID)
+        st.values = ([KeyValue(key=k, value=_fmt(v)) for k, v in self.counters.items()]
+                     + [KeyValue(key=k, value=v) for k, v in self.extra.items()])
+        msg = DiagnosticArray(status=[st])
+        msg.header.stamp = self._node.get_clock().now().to_msg()
+        self._pub.publish(msg)
+
+
+def _fmt(v: int | float) -> str:
+    return str(v) if isinstance(v, int) else f'{v:.6g}'
+
+
+# --- main -----------------------------------------------------------------------------------
+class ManagedNode:
+    """Mixin for our nodes: ``request_exit(code, reason)`` ends :func:`run_node`'s spin;
+    ``close()`` runs on every exit path (override it to flush or close files).
+    """
+
+    exit_code: int | None = None
+    exit_reason: str = ''
+
+    def request_exit(self, code: int, reason: str = '') -> None:
+        """Stop spinning and exit the process with ``code``."""
+        if self.exit_code is None:
+            self.exit_code = code
+            self.exit_reason = reason
+
+    def close(self) -> None:
+        """Release resources; called once after spinning stops."""
+
+
+def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> int:
+    """Start rclpy, build the node with ``factory()``, spin until done; return the exit code.
+
+    SIGINT and SIGTERM end the spin (the node's ``close()`` then runs); a second signal
+    during ``close()`` is ignored. A :class:`NodeConfigError` from the factory is printed
+    as one line and gives exit code 2.
+    """
+    prepare_environment()
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+    rclpy.init(args=list(args) if args is not None else sys.argv,
+               signal_handler_options=SignalHandlerOptions.NO)
+    stop = {'signal': 0}
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        stop['signal'] = signum
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    node = None
+    code = EXIT_OK
+    try:
+        try:
+            node = factory()
+        except NodeConfigError as err:
+            print(f'error: {err}', file=sys.stderr)
+            return EXIT_CONFIG
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok() and not stop['signal'] and getattr(node, 'exit_code', None) is None:
+            executor.spin_once(timeout_sec=0.05)
+        code = getattr(node, 'exit_code', None) or EXIT_OK
+        reason = getattr(node, 'exit_reason', '')
+        if reason:
+            print(f'{node.get_name()}: {reason}', file=sys.stderr if code else sys.stdout)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        for s in old:
+            signal.signal(s, signal.SIG_IGN)
+        if node is not None:
+            close = getattr(node, 'close', None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code

@@ -1,0 +1,114 @@
+"""DDS tests: real rclpy processes, confined to this machine.
+
+Every test here talks over DDS. They run only inside a private network namespace that has
+no interface but loopback (``make test`` starts the suite under ``unshare -n``); outside one
+they are skipped, or fail when ``TERMINAL_SIM_REQUIRE_NETNS=1`` (as ``make test`` sets it),
+so a CI run can never skip them silently. Each pytest-xdist worker gets its own
+``ROS_DOMAIN_ID`` so parallel graphs never see each other.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+
+import pytest
+
+from terminal_sim_ros.nodes.common import prepare_environment
+
+
+def _loopback_only() -> bool:
+    """Whether this network namespace has no interface but ``lo`` (asked over netlink)."""
+    try:
+        return [name for _, name in socket.if_nameindex()] == ['lo']
+    except OSError:
+        return False
+
+
+def _domain_id() -> int:
+    worker = os.environ.get('PYTEST_XDIST_WORKER', 'gw0')
+    digits = ''.join(ch for ch in worker if ch.isdigit()) or '0'
+    return 40 + int(digits)
+
+
+if _loopback_only():
+    os.environ['ROS_DOMAIN_ID'] = str(_domain_id())
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    prepare_environment()
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if _loopback_only():
+        return
+    here = Path(__file__).parent
+    why = ('DDS tests run only in a loopback-only network namespace '
+           '(make test, or: unshare -n sh -c "ip link set lo up; exec python -m pytest ...")')
+    for item in items:
+        if here in Path(str(item.fspath)).parents:
+            if os.environ.get('TERMINAL_SIM_REQUIRE_NETNS') != '1':
+                item.add_marker(pytest.mark.skip(reason=why))
+
+
+@pytest.fixture(scope='session', autouse=True)
+def _isolated() -> None:
+    if os.environ.get('TERMINAL_SIM_REQUIRE_NETNS') == '1' and not _loopback_only():
+        pytest.fail('TERMINAL_SIM_REQUIRE_NETNS=1 but this is not a loopback-only namespace')
+
+
+class NodeProcess:
+    """One node of ours as a separate process (``python -m terminal_sim_ros.nodes.<module>``)."""
+
+    def __init__(self, module: str, params: dict[str, object] | None = None,
+                 extra: Sequence[str] = (), log_dir: Path | None = None) -> None:
+        args = [sys.executable, '-m', f'terminal_sim_ros.nodes.{module}', *extra]
+        if params:
+            args.append('--ros-args')
+            for k, v in params.items():
+                val = ('true' if v else 'false') if isinstance(v, bool) else str(v)
+                args += ['-p', f'{k}:={val}']
+        self.module = module
+        out = subprocess.PIPE if log_dir is None else open(log_dir / f'{module}.log', 'wb')
+        self.proc = subprocess.Popen(args, stdout=out, stderr=subprocess.STDOUT,
+                                     env=dict(os.environ, PYTHONUNBUFFERED='1'))
+
+    def wait(self, timeout_s: float) -> int:
+        return self.proc.wait(timeout=timeout_s)
+
+    def stop(self, sig: int = signal.SIGINT, timeout_s: float = 10.0) -> int:
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig)
+            try:
+                return self.proc.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+        return self.proc.wait()
+
+    def output(self) -> str:
+        if self.proc.stdout is None:
+            return ''
+        return self.proc.stdout.read().decode(errors='replace') if self.proc.poll() is not None else ''
+
+
+@pytest.fixture
+def nodes() -> Iterator[list[NodeProcess]]:
+    """Processes started by a test; all stopped (SIGINT, then SIGKILL) at its end."""
+    started: list[NodeProcess] = []
+    yield started
+    for n in started:
+        n.stop()
+
+
+def wait_until(pred, timeout_s: float, step_s: float = 0.05) -> bool:
+    """Poll ``pred()`` until true or ``timeout_s`` passes."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(step_s)
+    return bool(pred())
