@@ -23,7 +23,9 @@ What each topic carries (core frames flipped only through
   ``base_link`` (N, N m);
 - ``/aircraft/clearance/<point>``: height of the structure point above the runway (m,
   negative while it penetrates in a strike), float32;
-- ``/wind/velocity``: air-mass velocity at the CG in ``runway``.
+- ``/wind/velocity``: air-mass velocity at the CG in ``runway``;
+- ``/wind/angular_rate``: the turbulence's angular gust rates (p, q, r of the air mass,
+  rad/s) on the axes of ``runway``.
 """
 
 from __future__ import annotations
@@ -181,6 +183,8 @@ def topic_fields(rows: Rows, params: Arr, leg_names: tuple[str, ...],
             'max_range': np.full(rows.n, np.inf)}
     out[T.WIND] = _stamp(rows) | _xyz(
         'vector', C.runway_from_rwy(rows.env[:, L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3]))
+    out[T.WIND_RATE] = _stamp(rows) | _xyz(
+        'vector', C.runway_from_rwy(rows.env[:, L.E_GUST_RATE_RADPS:L.E_GUST_RATE_RADPS + 3]))
     if rows.cmd is not None:
         out[T.COMMAND] = _stamp(rows) | {'position': rows.cmd}
     return out

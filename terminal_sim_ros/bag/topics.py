@@ -75,6 +75,7 @@ ACCEL = '/aircraft/accel'
 SURFACES = '/aircraft/surfaces'
 STRUTS = '/gear/struts'
 WIND = '/wind/velocity'
+WIND_RATE = '/wind/angular_rate'
 COMMAND = '/controls/command'
 MODE = '/autoland/mode'
 
@@ -117,6 +118,7 @@ def contract(leg_names: tuple[str, ...], point_names: tuple[str, ...], *,
     specs += [TopicSpec(clearance_topic(p), 'sensor_msgs/msg/Range', FRAME_BASE_LINK,
                         'dynamics') for p in point_names]
     specs.append(TopicSpec(WIND, 'geometry_msgs/msg/Vector3Stamped', FRAME_RUNWAY, 'wind'))
+    specs.append(TopicSpec(WIND_RATE, 'geometry_msgs/msg/Vector3Stamped', FRAME_RUNWAY, 'wind'))
     if command:
         specs.append(TopicSpec(COMMAND, 'sensor_msgs/msg/JointState', '', 'autoland'))
     if mode:
