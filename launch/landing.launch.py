@@ -1,0 +1,90 @@
+"""The landing graph on a ROS 2 install: ``ros2 launch terminal_sim_ros landing.launch.py``.
+
+Launch arguments (``name:=value``):
+
+- ``scenario`` (default ``crosswind_8mps``): scenario name or YAML file;
+- ``record`` (default ``false``) and ``bag`` (the bag directory, default
+  ``terminal_sim_<scenario>``): record every topic with our recorder node;
+- ``autoland`` (default ``true``): start the autoland node; ``false`` when your own
+  autopilot publishes ``/controls/command``;
+- ``lockstep`` (default ``false``): advance one control period per answered command;
+- ``rate`` (default ``1.0``): real-time factor in paced mode.
+
+The same nodes, parameters files (``share/terminal_sim_ros/config/ros``) and start order as
+``terminal-sim launch`` (see :mod:`terminal_sim_ros.launcher`); when the dynamics node ends
+the scenario, the whole launch shuts down.
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction, RegisterEventHandler
+from launch.event_handlers import OnProcessExit
+from launch.events import Shutdown
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+PACKAGE = 'terminal_sim_ros'
+
+
+def _truthy(text):
+    return str(text).strip().lower() in ('1', 'true', 'yes', 'on')
+
+
+def _params(name):
+    path = os.path.join(get_package_share_directory(PACKAGE), 'config', 'ros', f'{name}.yaml')
+    return [path] if os.path.isfile(path) else []
+
+
+def _graph(context):
+    scenario = LaunchConfiguration('scenario').perform(context)
+    record = _truthy(LaunchConfiguration('record').perform(context))
+    autoland = _truthy(LaunchConfiguration('autoland').perform(context))
+    lockstep = _truthy(LaunchConfiguration('lockstep').perform(context))
+    rate = float(LaunchConfiguration('rate').perform(context))
+    bag = LaunchConfiguration('bag').perform(context) or f'terminal_sim_{scenario}'
+    consumers = 1 + int(autoland) + int(record)          # wind, autoland, recorder
+    actions = []
+    if record:
+        actions.append(Node(package=PACKAGE, executable='recorder_node', output='screen',
+                            parameters=_params('recorder') + [{
+                                'output': bag, 'contract_scenario': scenario,
+                                'use_sim_time': True}]))
+    actions.append(Node(package=PACKAGE, executable='wind_node', output='screen',
+                        parameters=_params('wind') + [{
+                            'scenario': scenario, 'use_sim_time': True,
+                            'min_subscribers': 1 + int(record)}]))
+    if autoland:
+        actions.append(Node(package=PACKAGE, executable='autoland_node', output='screen',
+                            parameters=_params('autoland') + [{
+                                'scenario': scenario, 'use_sim_time': True,
+                                'min_subscribers': 1 + int(record)}]))
+    dynamics = Node(package=PACKAGE, executable='dynamics_node', output='screen',
+                    parameters=_params('dynamics') + [{
+                        'scenario': scenario, 'mode': 'lockstep' if lockstep else 'paced',
+                        'real_time_factor': rate, 'use_wind_topic': True,
+                        'min_subscribers': int(record),
+                        'min_odom_subscribers': consumers}])
+    actions.append(dynamics)
+    actions.append(RegisterEventHandler(OnProcessExit(
+        target_action=dynamics, on_exit=[EmitEvent(event=Shutdown(reason='scenario ended'))])))
+    return actions
+
+
+def generate_launch_description():
+    return LaunchDescription([
+        DeclareLaunchArgument('scenario', default_value='crosswind_8mps',
+                              description='scenario name (config/scenarios) or YAML file'),
+        DeclareLaunchArgument('record', default_value='false',
+                              description='record every topic to an MCAP bag'),
+        DeclareLaunchArgument('bag', default_value='',
+                              description='bag directory (default terminal_sim_<scenario>)'),
+        DeclareLaunchArgument('autoland', default_value='true',
+                              description='start the autoland node'),
+        DeclareLaunchArgument('lockstep', default_value='false',
+                              description='advance one control period per answered command'),
+        DeclareLaunchArgument('rate', default_value='1.0',
+                              description='paced mode real-time factor'),
+        OpaqueFunction(function=_graph),
+    ])

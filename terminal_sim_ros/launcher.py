@@ -1,0 +1,358 @@
+"""``terminal-sim launch``: the node graph as separate processes, without ROS launch.
+
+What ``ros2 launch terminal_sim_ros landing.launch.py`` does on a ROS install, for machines
+that only have the rclpy wheels: start the recorder (when recording), the wind node, the
+autoland node (unless an external autopilot flies) and the dynamics node, each as its own
+process running our console-script module with the package's parameter file
+(``config/ros/<node>.yaml``) and the launch options as overrides; forward SIGINT/SIGTERM to
+all of them; when the dynamics node ends the scenario, stop the others (the recorder last,
+so it records the tail) and print the run's summary, read back from the bag when recording.
+
+Start order matters for a complete bag: the recorder subscribes to every topic of the
+contract up front, and the dynamics node publishes nothing before each of its topics has a
+matched subscriber (``min_subscribers``) and ``/aircraft/odom`` has one per consumer
+(``min_odom_subscribers``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any
+
+from terminal_sim_ros.core.aircraft import config_dirs
+from terminal_sim_ros.nodes.common import EXIT_CONFIG, prepare_environment
+
+NODE_MODULE = 'terminal_sim_ros.nodes.{}'
+STOP_GRACE_S = 10.0
+
+
+@dataclass(frozen=True, slots=True)
+class LaunchOptions:
+    """What ``terminal-sim launch`` was asked for."""
+
+    scenario: str
+    record: Path | None = None
+    autoland: bool = True
+    wind: bool = True
+    lockstep: bool = False
+    rate: float = 1.0
+    duration_s: float = 0.0
+    discovery_timeout_s: float = 30.0
+    lockstep_timeout_s: float = 10.0
+    external_autopilots: int = 0       # extra /aircraft/odom consumers to wait for
+    verbose: bool = False
+    log_dir: Path | None = None
+
+
+@dataclass
+class NodeRun:
+    """One started node process and its log."""
+
+    name: str
+    proc: subprocess.Popen[bytes]
+    log_path: Path
+    threads: list[threading.Thread] = field(default_factory=list)
+
+
+def params_file(node: str) -> Path | None:
+    """The package's ROS parameter file of ``node`` (config/ros/<node>.yaml), if any."""
+    short = node.removesuffix('_node')
+    for base in config_dirs():
+        p = base / 'ros' / f'{short}.yaml'
+        if p.is_file():
+            return p
+    return None
+
+
+def node_command(node: str, params: dict[str, Any]) -> list[str]:
+    """The command line of one node: our interpreter, the node module, its params file and
+    the overrides (``--ros-args --params-file F -p k:=v ...``).
+    """
+    cmd = [sys.executable, '-m', NODE_MODULE.format(node), '--ros-args']
+    pf = params_file(node)
+    if pf is not None:
+        cmd += ['--params-file', str(pf)]
+    for k, v in params.items():
+        if isinstance(v, bool):
+            val = 'true' if v else 'false'
+        elif isinstance(v, float):
+            val = repr(v)
+        else:
+            val = str(v)
+        cmd += ['-p', f'{k}:={val}']
+    return cmd
+
+
+def graph_params(opts: LaunchOptions, summary_file: Path) -> list[tuple[str, dict[str, Any]]]:
+    """The nodes to start, in start order, with their parameter overrides."""
+    consumers = int(opts.wind) + int(opts.autoland) + opts.external_autopilots
+    recording = opts.record is not None
+    nodes: list[tuple[str, dict[str, Any]]] = []
+    if recording:
+        nodes.append(('recorder_node', {'output': str(opts.record),
+                                        'contract_scenario': opts.scenario,
+                                        'use_sim_time': True}))
+    if opts.wind:
+        nodes.append(('wind_node', {'scenario': opts.scenario, 'use_sim_time': True,
+                                    'min_subscribers': 1 + int(recording),
+                                    'discovery_timeout_s': opts.discovery_timeout_s}))
+    if opts.autoland:
+        nodes.append(('autoland_node', {'scenario': opts.scenario, 'use_sim_time': True,
+                                        'min_subscribers': 1 + int(recording),
+                                        'discovery_timeout_s': opts.discovery_timeout_s}))
+    nodes.append(('dynamics_node', {
+        'scenario': opts.scenario, 'mode': 'lockstep' if opts.lockstep else 'paced',
+        'real_time_factor': float(opts.rate), 'use_wind_topic': opts.wind,
+        'min_subscribers': int(recording), 'min_odom_subscribers': consumers + int(recording),
+        'discovery_timeout_s': opts.discovery_timeout_s,
+        'lockstep_timeout_s': opts.lockstep_timeout_s, 'duration_s': float(opts.duration_s),
+        'summary_file': str(summary_file)}))
+    return nodes
+
+
+def _pump(stream: IO[bytes], name: str, log: IO[bytes], echo: bool) -> None:
+    for line in iter(stream.readline, b''):
+        log.write(line)
+        log.flush()
+        if echo:
+            sys.stderr.write(f'[{name}] {line.decode(errors="replace")}')
+    stream.close()
+
+
+def start_node(name: str, params: dict[str, Any], log_dir: Path, echo: bool,
+               env: dict[str, str]) -> NodeRun:
+    """Start one node process with its output going to ``log_dir/<name>.log``."""
+    log_path = log_dir / f'{name}.log'
+    log = open(log_path, 'wb')
+    proc = subprocess.Popen(node_command(name, params), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, env=env, start_new_session=True)
+    assert proc.stdout is not None
+    t = threading.Thread(target=_pump, args=(proc.stdout, name, log, echo), daemon=True)
+    t.start()
+    return NodeRun(name, proc, log_path, [t])
+
+
+def stop_node(run: NodeRun, sig: int = signal.SIGINT, grace_s: float = STOP_GRACE_S) -> int:
+    """Signal a node and wait; SIGKILL after ``grace_s``. Returns its exit code."""
+    if run.proc.poll() is None:
+        try:
+            run.proc.send_signal(sig)
+            run.proc.wait(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            run.proc.kill()
+        except ProcessLookupError:
+            pass
+    code = run.proc.wait()
+    for t in run.threads:
+        t.join(timeout=2.0)
+    return code
+
+
+def launch(opts: LaunchOptions) -> dict[str, Any]:
+    """Run the graph until the dynamics node ends the scenario (or a signal arrives).
+
+    Returns a report: exit codes per node, the dynamics node's summary, log directory, bag.
+    """
+    env = prepare_environment(dict(os.environ))
+    env['PYTHONUNBUFFERED'] = '1'
+    log_dir = opts.log_dir or Path(tempfile.mkdtemp(prefix='terminal-sim-launch-'))
+    log_dir.mkdir(parents=True, exist_ok=True)
+    summary_file = log_dir / 'summary.json'
+    runs: list[NodeRun] = []
+    interrupted = {'signal': 0}
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        interrupted['signal'] = signum
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    t0 = time.monotonic()
+    try:
+        for name, params in graph_params(opts, summary_file):
+            runs.append(start_node(name, params, log_dir, opts.verbose, env))
+        dyn = runs[-1]
+        while dyn.proc.poll() is None and not interrupted['signal']:
+            dead = [r for r in runs[:-1] if r.proc.poll() is not None]
+            if dead:
+                break                       # a node died: stop the graph, report below
+            time.sleep(0.05)
+    finally:
+        # dynamics first (it owns time), then the consumers, the recorder last
+        order = [runs[-1]] + [r for r in runs[:-1] if r.name != 'recorder_node'] + [
+            r for r in runs if r.name == 'recorder_node'] if runs else []
+        codes: dict[str, int] = {}
+        for r in order:
+            if r.name == 'recorder_node':
+                time.sleep(0.5)             # let the tail of the run reach the recorder
+            codes[r.name] = stop_node(r)
+        for s, h in old.items():
+            signal.signal(s, h)
+    summary = None
+    if summary_file.is_file():
+        try:
+            summary = json.loads(summary_file.read_text())
+        except (OSError, ValueError):
+            summary = None
+    return {'exit_codes': codes, 'summary': summary, 'log_dir': str(log_dir),
+            'bag': str(opts.record) if opts.record else None,
+            'interrupted': bool(interrupted['signal']), 'wall_s': time.monotonic() - t0}
+
+
+def failed_nodes(report: dict[str, Any]) -> list[str]:
+    """Nodes that exited with an error (a signal-stopped node counts as fine)."""
+    bad = []
+    for name, code in report['exit_codes'].items():
+        if code not in (0, -signal.SIGINT, -signal.SIGTERM, 130, 143):
+            bad.append(f'{name} (exit {code})')
+    return bad
+
+
+def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
+    """``terminal-sim launch``: run, then print the summary (from the bag when recording)."""
+    if opts.record is not None and opts.record.exists():
+        sys.stderr.write(f'terminal-sim: error: {opts.record} exists; choose a new bag '
+                         'directory\n')
+        return EXIT_CONFIG
+    from terminal_sim_ros.scenario import load_scenario
+    load_scenario(opts.scenario)            # a bad scenario is a one-line error, up front
+    report = launch(opts)
+    bad = failed_nodes(report)
+    out: dict[str, Any] = {'summary': report['summary'], 'exit_codes': report['exit_codes'],
+                           'log_dir': report['log_dir'], 'wall_s': report['wall_s']}
+    if opts.record is not None and (opts.record / 'metadata.yaml').is_file():
+        out['bag'] = bag_report(opts.record)
+    if as_json:
+        print(json.dumps(out, indent=2, default=str))
+    else:
+        print(format_report(out, opts))
+    if bad:
+        sys.stderr.write('terminal-sim: error: ' + ', '.join(bad) + f'; logs in '
+                         f'{report["log_dir"]}\n')
+        for name in bad:
+            log = Path(report['log_dir']) / f'{name.split()[0]}.log'
+            if log.is_file():
+                tail = log.read_text(errors='replace').strip().splitlines()[-5:]
+                for line in tail:
+                    sys.stderr.write(f'  [{name.split()[0]}] {line}\n')
+        return 1
+    if report['interrupted']:
+        return 130
+    return 0
+
+
+def bag_report(path: Path) -> dict[str, Any]:
+    """What the recorded bag holds: counts, and the run's summary read back from it."""
+    from terminal_sim_ros.analysis import analyze, bag_columns
+    from terminal_sim_ros.bag.reader import read_bag, topic_counts
+    bag = read_bag(path)
+    counts = dict(topic_counts(bag))
+    cols, legs, points = bag_columns(bag)
+    a = analyze(cols, legs, points)
+    return {'path': str(path), 'messages': int(sum(counts.values())), 'topics': counts,
+            'analysis': a}
+
+
+def format_report(out: dict[str, Any], opts: LaunchOptions) -> str:
+    """Human-readable launch result."""
+    lines = [f'graph run of {opts.scenario} '
+             f'({"lockstep" if opts.lockstep else f"paced x{opts.rate:g}"}): '
+             f'{out["wall_s"]:.1f} s wall']
+    s = out.get('summary')
+    if s:
+        td = s.get('touchdown') or {}
+        if td:
+            lines.append(f'  touchdown {td.get("time_s", float("nan")):.2f} s, order '
+                         f'{"-".join(td.get("order", []))}, sink {td.get("sink_rate_mps", 0):.2f}'
+                         f' m/s, pitch {td.get("pitch_deg", 0):.1f} deg, roll '
+                         f'{td.get("roll_deg", 0):.1f} deg')
+        gear = s.get('gear') or {}
+        if gear:
+            lines.append('  peak vertical load ' + ', '.join(
+                f'{k} {v["max_vertical_n"]:.0f} N' for k, v in gear.items()))
+        cl = s.get('clearance_min_m') or {}
+        if cl:
+            lines.append('  min clearance ' + ', '.join(f'{k} {v:.2f} m' for k, v in cl.items()))
+        if 'stopped' in s:
+            lines.append(f'  stopped: {s["stopped"]}')
+    b = out.get('bag')
+    if b:
+        from terminal_sim_ros.analysis import format_analysis
+        lines.append(f'bag: {b["path"]} ({b["messages"]} messages, {len(b["topics"])} topics)')
+        lines.append('read back from the bag:')
+        lines += ['  ' + ln for ln in format_analysis(b['analysis']).splitlines()]
+    lines.append(f'logs: {out["log_dir"]}')
+    return '\n'.join(lines)
+
+
+def add_launch_subcommand(sub: Any, positive: Any) -> None:
+    """Register ``terminal-sim launch`` on the CLI's subparsers."""
+    p = sub.add_parser('launch', help='run the ROS 2 node graph (separate processes)',
+                       description='Start the recorder, wind, autoland and dynamics nodes as '
+                       'separate processes (what landing.launch.py does on a ROS install), '
+                       'stop them when the scenario ends and print the summary.')
+    p.add_argument('scenario', help='scenario name (config/scenarios) or YAML file')
+    p.add_argument('--record', default=None, metavar='BAG',
+                   help='record every topic into the bag directory BAG (must not exist)')
+    p.add_argument('--no-autoland', action='store_true',
+                   help='do not start the autoland node (an external autopilot flies)')
+    p.add_argument('--external-autopilots', type=int, default=None, metavar='N',
+                   help='consumers of /aircraft/odom besides ours to wait for (default: 1 '
+                   'with --no-autoland, else 0)')
+    p.add_argument('--lockstep', action='store_true',
+                   help='advance one control period per answered command (deterministic)')
+    p.add_argument('--rate', type=positive, default=1.0, metavar='R',
+                   help='paced mode: real-time factor (default 1.0 = wall clock)')
+    p.add_argument('--duration-s', type=positive, default=None,
+                   help='simulated time (default: the scenario)')
+    p.add_argument('--discovery-timeout-s', type=positive, default=30.0,
+                   help='how long the nodes wait for each other (default 30)')
+    p.add_argument('--lockstep-timeout-s', type=positive, default=10.0,
+                   help='lockstep: how long to wait for an answering command (default 10)')
+    p.add_argument('--log-dir', default=None, metavar='DIR', help='node logs (default: a '
+                   'new temporary directory)')
+    p.add_argument('--verbose', action='store_true', help="echo the nodes' output")
+    p.add_argument('--json', action='store_true', help='print the result as JSON')
+    p.set_defaults(func=_cmd_launch)
+
+
+def _cmd_launch(args: Any) -> int:
+    ext = args.external_autopilots
+    if ext is None:
+        ext = 1 if args.no_autoland else 0
+    opts = LaunchOptions(
+        scenario=args.scenario, record=Path(args.record) if args.record else None,
+        autoland=not args.no_autoland, lockstep=args.lockstep, rate=args.rate,
+        duration_s=args.duration_s or 0.0, discovery_timeout_s=args.discovery_timeout_s,
+        lockstep_timeout_s=args.lockstep_timeout_s, external_autopilots=max(0, ext),
+        verbose=args.verbose, log_dir=Path(args.log_dir) if args.log_dir else None)
+    return run_cli(opts, as_json=args.json)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m terminal_sim_ros.launcher SCENARIO ...`` (same as ``terminal-sim launch``)."""
+    import argparse
+    parser = argparse.ArgumentParser(prog='terminal-sim')
+    sub = parser.add_subparsers(dest='command', required=True)
+
+    def positive(text: str) -> float:
+        v = float(text)
+        if not v > 0:
+            raise argparse.ArgumentTypeError(f'must be positive, got {text}')
+        return v
+
+    add_launch_subcommand(sub, positive)
+    args = parser.parse_args(['launch', *(argv if argv is not None else sys.argv[1:])])
+    return int(args.func(args))
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
