@@ -234,7 +234,9 @@ class MessageEncoder:
 
 
 def string_message(text: str) -> bytes:
-    """A serialized std_msgs/String."""
+    """A serialized std_msgs/String, zero-padded to a multiple of 4 bytes as Fast DDS sends
+    it (so a live and an offline bag hold the same bytes)."""
     store = typestore()
     msg = store.types['std_msgs/msg/String'](data=text)
-    return bytes(store.serialize_cdr(msg, 'std_msgs/msg/String'))
+    raw = bytes(store.serialize_cdr(msg, 'std_msgs/msg/String'))
+    return raw + bytes(-len(raw) % 4)

@@ -588,3 +588,146 @@ def history_columns(bag: BagData, leg_names: Iterable[str] | None = None,
 def topic_counts(bag: BagData) -> Mapping[str, int]:
     """Messages per topic."""
     return {name: len(d) for name, d in bag.topics.items()}
+
+
+# --- raw messages, for replay -------------------------------------------------------------------
+@dataclass(frozen=True, slots=True)
+class RawChannel:
+    """A recorded topic as a player needs it (one per topic, merged over the files).
+
+    Attributes:
+        topic: absolute name.
+        msgtype: ``pkg/msg/Type``.
+        offered_qos_profiles: the channel's ``offered_qos_profiles`` (one mapping per
+            publisher that was recorded; rosbag2 versions 8 and 9 spellings as stored).
+        type_hash: the channel's ``topic_type_hash`` (``''`` when not stored).
+    """
+
+    topic: str
+    msgtype: str
+    offered_qos_profiles: tuple[dict[str, Any], ...]
+    type_hash: str
+
+
+@dataclass(frozen=True, slots=True)
+class RawMessage:
+    """One recorded message, CDR bytes as they were received."""
+
+    topic: str
+    log_time_ns: int
+    publish_time_ns: int
+    sequence: int
+    data: bytes
+
+
+@dataclass(frozen=True)
+class RawBag:
+    """The raw messages of a bag in log-time order (file order at equal log times).
+
+    ``complete`` is false when a file ended before its footer (a killed recorder, a cut
+    file) or a bag directory has no ``metadata.yaml``; the messages are then those of the
+    complete chunks, as :func:`read_bag` reads them, and ``notes`` says what was missing.
+    """
+
+    path: Path
+    channels: dict[str, RawChannel]
+    messages: tuple[RawMessage, ...]
+    complete: bool
+    notes: tuple[str, ...] = field(default=())
+
+
+def read_raw_messages(path: str | os.PathLike[str], *,
+                      topics: Iterable[str] | None = None) -> RawBag:
+    """Every message of a bag directory or ``.mcap`` file, undecoded, in log-time order.
+
+    Reads the files record by record (chunk CRCs checked), so a file without its summary
+    gives the messages of its complete chunks, like :func:`read_bag`; ``rosbag2 play``
+    likewise orders by log (receive) time.
+
+    Args:
+        path: the bag directory or one ``.mcap`` file.
+        topics: only these topics (default: all).
+
+    Raises:
+        BagError: no such bag, no ``.mcap`` file, not MCAP, nothing readable, or a topic
+            recorded with two types.
+    """
+    from mcap.records import Channel, Footer, Message, Schema
+    from mcap.stream_reader import StreamReader
+    p = Path(path)
+    if not p.exists():
+        raise BagError(f'{p}: no such bag (directory or .mcap file)')
+    wanted = None if topics is None else {T.absolute(t) for t in topics}
+    notes: list[str] = []
+    complete = True
+    if p.is_dir():
+        files = _mcap_files(p)
+        if not (p / 'metadata.yaml').is_file():
+            notes.append(f'{p / "metadata.yaml"}: missing (the recording was not closed)')
+            complete = False
+    else:
+        files = [p]
+    channels: dict[str, RawChannel] = {}
+    messages: list[RawMessage] = []
+    for f in files:
+        schemas: dict[int, str] = {}
+        by_id: dict[int, RawChannel | None] = {}
+        chunks_ok = True
+        ended = False
+        try:
+            with f.open('rb') as fh:
+                for rec in StreamReader(fh, validate_crcs=True).records:
+                    if isinstance(rec, Message):
+                        ch = by_id.get(rec.channel_id)
+                        if ch is not None:
+                            messages.append(RawMessage(ch.topic, rec.log_time, rec.publish_time,
+                                                       rec.sequence, bytes(rec.data)))
+                    elif isinstance(rec, Schema):
+                        schemas[rec.id] = rec.name
+                    elif isinstance(rec, Channel) and rec.id not in by_id:
+                        by_id[rec.id] = _raw_channel(f, rec, schemas, channels, wanted)
+                    elif isinstance(rec, Footer):
+                        ended = True
+        except OSError as err:
+            raise BagError(f'{f}: cannot read: {err.strerror}') from None
+        except Exception as err:   # noqa: BLE001 - a cut or damaged file ends the scan
+            if not schemas and not by_id:
+                raise BagError(f'{f}: not an MCAP bag, or nothing complete in it '
+                               f'({type(err).__name__})') from None
+            chunks_ok = False
+            notes.append(f'{f}: cut off or damaged ({type(err).__name__}); read up to the '
+                         'last complete chunk')
+        if chunks_ok and not ended:
+            notes.append(f'{f}: no footer; read up to the last complete record')
+        complete = complete and chunks_ok and ended
+    messages.sort(key=lambda m: m.log_time_ns)
+    return RawBag(p, channels, tuple(messages), complete, tuple(notes))
+
+
+def _raw_channel(path: Path, rec: Any, schemas: Mapping[int, str],
+                 channels: dict[str, RawChannel], wanted: set[str] | None
+                 ) -> RawChannel | None:
+    """The merged channel of an MCAP Channel record (``None``: a topic not wanted)."""
+    if wanted is not None and rec.topic not in wanted:
+        return None
+    msgtype = schemas.get(rec.schema_id, '')
+    if not msgtype:
+        raise BagError(f'{path}: channel {rec.topic} has no schema (type unknown)')
+    have = channels.get(rec.topic)
+    if have is not None:
+        if have.msgtype != msgtype:
+            raise BagError(f'{path}: topic {rec.topic} recorded as {have.msgtype} and '
+                           f'{msgtype}')
+        return have
+    try:
+        profiles = yaml.safe_load(rec.metadata.get('offered_qos_profiles', '') or '[]')
+    except yaml.YAMLError:
+        profiles = []
+    if isinstance(profiles, str):          # rosbag2 version <= 8 nests a YAML string
+        profiles = yaml.safe_load(profiles) or []
+    ch = RawChannel(rec.topic, msgtype,
+                    tuple(dict(q) for q in profiles if isinstance(q, dict))
+                    if isinstance(profiles, list) else (),
+                    str(rec.metadata.get('topic_type_hash', '')))
+    channels[rec.topic] = ch
+    return ch

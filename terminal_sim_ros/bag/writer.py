@@ -92,6 +92,12 @@ class _UnbufferedFile:
         self._f.close()
 
 
+# One offered QoS profile: a contract :class:`Qos`, or the mapping rosbag2 (metadata version
+# 9) writes for it, e.g. as a live recorder reads it from the graph (history ``unknown``,
+# depth 0: DDS does not announce a writer's history).
+QosProfile = Qos | Mapping[str, Any]
+
+
 @dataclass
 class TopicRecord:
     """A topic of an open bag: its channel and what has been written on it."""
@@ -99,7 +105,7 @@ class TopicRecord:
     name: str
     msgtype: str
     channel_id: int
-    qos: tuple[Qos, ...]
+    qos: tuple[QosProfile, ...]
     type_hash: str
     message_count: int = 0
     last_sequence: int = 0
@@ -150,18 +156,22 @@ class BagWriter:
         self._t_min: int | None = None
         self._t_max = 0
         self._count = 0
+        self._chunks = 0
+        self._pending = 0
         self._closed = False
         self._mcap.add_metadata('rosbag2', {'serialized_metadata': self._serialized()})
 
     # --- topics ---------------------------------------------------------------------------
-    def add_topic(self, name: str, msgtype: str, *, qos: Qos | Sequence[Qos] = SENSOR_QOS,
+    def add_topic(self, name: str, msgtype: str, *,
+                  qos: QosProfile | Sequence[QosProfile] = SENSOR_QOS,
                   msgdef: str | None = None, type_hash_rihs01: str | None = None) -> None:
         """Register a topic (one MCAP channel).
 
         Args:
             name: topic name (a leading ``/`` is added if missing).
             msgtype: ``pkg/msg/Type``.
-            qos: the offered QoS profile (or one per publisher).
+            qos: the offered QoS profile (or one per publisher, as rosbag2 records them);
+                a :class:`Qos` or a rosbag2 version 9 profile mapping.
             msgdef: rosbag2's concatenated ``.msg`` text; default from the shipped
                 definitions (required for types not shipped).
             type_hash_rihs01: ``RIHS01_<hex>``; default from the shipped definitions (a
@@ -177,7 +187,7 @@ class BagWriter:
         if msgdef is None:
             msgdef = full_msgdef(msgtype)
         digest = type_hash_rihs01 if type_hash_rihs01 is not None else type_hash(msgtype)
-        profiles = (qos,) if isinstance(qos, Qos) else tuple(qos)
+        profiles = (qos,) if isinstance(qos, (Qos, Mapping)) else tuple(qos)
         if msgtype not in self._schemas:
             self._schemas[msgtype] = self._mcap.register_schema(
                 name=msgtype, encoding='ros2msg', data=msgdef.encode('utf-8'))
@@ -257,8 +267,14 @@ class BagWriter:
         if log_time < 0 or publish_time < 0:
             raise BagError(f'{rec.name}: negative time {min(log_time, publish_time)} ns')
         seq = rec.last_sequence + 1 if sequence is None else int(sequence)
+        before = self._file.tell()
         self._mcap.add_message(rec.channel_id, log_time, data, publish_time,
                                seq & 0xFFFFFFFF)
+        if self._file.tell() != before:     # the chunk was full: it is on disk now
+            self._chunks += 1
+            self._pending = 0
+        else:
+            self._pending += 1
         rec.last_sequence = seq
         rec.message_count += 1
         self._count += 1
@@ -270,7 +286,32 @@ class BagWriter:
     def flush(self) -> None:
         """End the chunk in progress, so that everything so far survives a kill."""
         self._check_open()
+        before = self._file.tell()
         self._mcap.flush()
+        if self._pending and self._file.tell() != before:
+            self._chunks += 1
+        self._pending = 0
+
+    @property
+    def message_count(self) -> int:
+        """Messages written so far (all topics)."""
+        return self._count
+
+    @property
+    def chunks_written(self) -> int:
+        """Chunks (of messages) that have reached the operating system."""
+        return self._chunks
+
+    @property
+    def pending_messages(self) -> int:
+        """Messages in the open chunk: written to memory only, lost if the process is
+        killed now."""
+        return self._pending
+
+    @property
+    def bytes_written(self) -> int:
+        """Bytes of the ``.mcap`` file handed to the operating system so far."""
+        return self._file.tell()
 
     # --- closing ----------------------------------------------------------------------------
     def close(self) -> None:
@@ -306,7 +347,7 @@ class BagWriter:
         duration = self._t_max - start if self._t_min is not None else 0
         topics = [{'topic_metadata': {'name': r.name, 'type': r.msgtype,
                                       'serialization_format': 'cdr',
-                                      'offered_qos_profiles': [q.as_dict() for q in r.qos],
+                                      'offered_qos_profiles': [_qos_dict(q) for q in r.qos],
                                       'type_description_hash': r.type_hash},
                    'message_count': r.message_count} for r in self._topics.values()]
         return {
@@ -331,6 +372,10 @@ class BagWriter:
         return yaml.safe_dump(self.metadata(), sort_keys=False)
 
 
-def _qos_yaml(profiles: Sequence[Qos]) -> str:
+def _qos_dict(profile: QosProfile) -> dict[str, Any]:
+    return profile.as_dict() if isinstance(profile, Qos) else dict(profile)
+
+
+def _qos_yaml(profiles: Sequence[QosProfile]) -> str:
     """``offered_qos_profiles`` as rosbag2 (version 9) stores it in a channel."""
-    return yaml.safe_dump([q.as_dict() for q in profiles], sort_keys=False)
+    return yaml.safe_dump([_qos_dict(q) for q in profiles], sort_keys=False)

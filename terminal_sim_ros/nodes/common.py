@@ -100,7 +100,9 @@ def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]
     from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
     values: dict[str, Any] = {}
     for s in specs:
-        desc = ParameterDescriptor(description=s.description, read_only=s.read_only)
+        # dynamic typing lets `-p real_time_factor:=4` through; check_value widens it
+        desc = ParameterDescriptor(description=s.description, read_only=s.read_only,
+                                   dynamic_typing=isinstance(s.default, float))
         is_bool = isinstance(s.default, bool)
         if not is_bool and isinstance(s.default, int) and (s.min_value is not None
                                                            or s.max_value is not None):
@@ -150,6 +152,8 @@ def check_value(spec: ParamSpec, value: Any) -> Any:
 class Diagnostics:
     """A node's health and counters on ``/diagnostics``.
 
+    The header stamp is the node clock's time (simulation time for nodes on ``/clock``), or
+    ``stamp_ns()`` when given (the dynamics node, which owns simulation time).
     ``level`` is diagnostic_msgs/DiagnosticStatus OK (0), WARN (1), ERROR (2) or STALE (3);
     counters are integers or floats shown as key/value pairs in insertion order; ``extra``
     are string pairs (e.g. a run summary).
@@ -157,9 +161,11 @@ class Diagnostics:
 
     OK, WARN, ERROR, STALE = 0, 1, 2, 3
 
-    def __init__(self, node: Node, period_s: float = 1.0) -> None:
+    def __init__(self, node: Node, period_s: float = 1.0,
+                 stamp_ns: Callable[[], int] | None = None) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
         self._node = node
+        self._stamp_ns = stamp_ns          # default: the node clock (sim time under /clock)
         self.name = node.get_fully_qualified_name().lstrip('/')
         self.level = self.OK
         self.message = 'starting'
@@ -178,6 +184,11 @@ class Diagnostics:
         self.level = level
         self.message = message
 
+    def wait_for_all_acked(self, timeout_s: float) -> bool:
+        """Wait until reliable subscribers acknowledged every status sent (e.g. before exit)."""
+        from rclpy.duration import Duration
+        return bool(self._pub.wait_for_all_acked(Duration(seconds=timeout_s)))
+
     def publish(self) -> None:
         """Publish the status now."""
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -186,7 +197,11 @@ class Diagnostics:
         st.values = ([KeyValue(key=k, value=_fmt(v)) for k, v in self.counters.items()]
                      + [KeyValue(key=k, value=v) for k, v in self.extra.items()])
         msg = DiagnosticArray(status=[st])
-        msg.header.stamp = self._node.get_clock().now().to_msg()
+        if self._stamp_ns is not None:
+            ns = int(self._stamp_ns())
+            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
+        else:
+            msg.header.stamp = self._node.get_clock().now().to_msg()
         self._pub.publish(msg)
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 import pytest
 
 from terminal_sim_ros.nodes.common import prepare_environment
+from ros_graph_helpers import NodeProcess, wait_until  # noqa: F401 (re-exported)
 
 
 def _loopback_only() -> bool:
@@ -61,40 +62,6 @@ def _isolated() -> None:
         pytest.fail('TERMINAL_SIM_REQUIRE_NETNS=1 but this is not a loopback-only namespace')
 
 
-class NodeProcess:
-    """One node of ours as a separate process (``python -m terminal_sim_ros.nodes.<module>``)."""
-
-    def __init__(self, module: str, params: dict[str, object] | None = None,
-                 extra: Sequence[str] = (), log_dir: Path | None = None) -> None:
-        args = [sys.executable, '-m', f'terminal_sim_ros.nodes.{module}', *extra]
-        if params:
-            args.append('--ros-args')
-            for k, v in params.items():
-                val = ('true' if v else 'false') if isinstance(v, bool) else str(v)
-                args += ['-p', f'{k}:={val}']
-        self.module = module
-        out = subprocess.PIPE if log_dir is None else open(log_dir / f'{module}.log', 'wb')
-        self.proc = subprocess.Popen(args, stdout=out, stderr=subprocess.STDOUT,
-                                     env=dict(os.environ, PYTHONUNBUFFERED='1'))
-
-    def wait(self, timeout_s: float) -> int:
-        return self.proc.wait(timeout=timeout_s)
-
-    def stop(self, sig: int = signal.SIGINT, timeout_s: float = 10.0) -> int:
-        if self.proc.poll() is None:
-            self.proc.send_signal(sig)
-            try:
-                return self.proc.wait(timeout=timeout_s)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-        return self.proc.wait()
-
-    def output(self) -> str:
-        if self.proc.stdout is None:
-            return ''
-        return self.proc.stdout.read().decode(errors='replace') if self.proc.poll() is not None else ''
-
-
 @pytest.fixture
 def nodes() -> Iterator[list[NodeProcess]]:
     """Processes started by a test; all stopped (SIGINT, then SIGKILL) at its end."""
@@ -102,13 +69,3 @@ def nodes() -> Iterator[list[NodeProcess]]:
     yield started
     for n in started:
         n.stop()
-
-
-def wait_until(pred, timeout_s: float, step_s: float = 0.05) -> bool:
-    """Poll ``pred()`` until true or ``timeout_s`` passes."""
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(step_s)
-    return bool(pred())

@@ -1,0 +1,819 @@
+"""The dynamics node: the airplane of a scenario, stepped in paced or lockstep time.
+
+The node owns simulation time (design.md section 5). Every control period (the scenario's
+``run.control_period_s``, a whole number of integration steps ``run.dt_s``) it publishes the
+state at the period's start, ``/clock`` first, then every state topic of
+:func:`terminal_sim_ros.bag.topics.contract` that the dynamics node publishes, all stamped
+with the simulation time and serialized by :class:`terminal_sim_ros.bag.messages.MessageEncoder`
+(so live messages are the bytes an offline bag holds); then it advances the integration
+steps of the period holding the command and the wind.
+
+The exchange per period is the one of :func:`terminal_sim_ros.runner.run_loop`
+(:class:`ClosedLoop` is that loop cut at the period boundary): at the period start t_k the
+wind is evaluated at the state x(t_k) (by the wind node from the published odometry and
+airspeed, or in-process with the same compiled ``wind_step``), the pilot computes the
+command from x(t_k) and the outputs y published at t_k (those of the previous step, as the
+runner's pilot reads them), then the physics steps. So a lockstep run with a pilot that
+answers like the runner's gives the runner's numbers bit for bit.
+
+- ``mode: lockstep``: a period is stepped only once a valid command stamped t_k (and, with
+  ``use_wind_topic``, a wind velocity and an angular rate stamped t_k) has arrived; after
+  ``lockstep_timeout_s`` of wall time without it: an ERROR diagnostic naming what is
+  missing and the simulation time, exit code 3 (``EXIT_TIMEOUT``).
+- ``mode: paced``: one period per ``control_period / real_time_factor`` of wall time, with
+  the latest valid command and wind (zero-order hold); tick lateness ("jitter") and the
+  achieved real-time factor are diagnostics counters.
+
+Commands pass :func:`terminal_sim_ros.nodes.command_filter.filter_command` first: rejected
+values never reach the physics, clipped ones are counted. The run ends as the runner's does
+(duration, or ``stop_hold_s`` after the stop event); the summary is the runner's
+(:func:`terminal_sim_ros.core.metrics.summarize` over the recorded history), published as
+the final ``/diagnostics`` status and optionally written as JSON. Services ``~/reset``
+(std_srvs/Trigger) and ``~/pause`` (std_srvs/SetBool).
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import time
+from collections import deque
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from rclpy.node import Node
+
+from terminal_sim_ros.bag import topics as T
+from terminal_sim_ros.bag.messages import MessageEncoder, Rows, topic_fields
+from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core.errors import TerminalSimError
+from terminal_sim_ros.core.integrator import step
+from terminal_sim_ros.core.metrics import summarize
+from terminal_sim_ros.core.model import derivatives
+from terminal_sim_ros.nodes import conversions as C
+from terminal_sim_ros.nodes.command_filter import REASONS, CommandLimits, filter_command
+from terminal_sim_ros.nodes.common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    EXIT_TIMEOUT,
+    Diagnostics,
+    ManagedNode,
+    NodeConfigError,
+    ParamSpec,
+    declare_parameters,
+    qos_profile,
+    run_node,
+)
+from terminal_sim_ros.scenario import Scenario, load_scenario
+from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind, wind_step
+
+Arr = npt.NDArray[np.float64]
+
+NODE_NAME = 'dynamics_node'
+MODES = ('paced', 'lockstep')
+
+PARAMETERS: tuple[ParamSpec, ...] = (
+    ParamSpec('scenario', 'crosswind_8mps', 'scenario name (config/scenarios) or file path'),
+    ParamSpec('mode', 'paced', 'paced: wall-clock timer at real_time_factor; lockstep: a '
+              'period only after the answering command (and wind) arrived', choices=MODES),
+    ParamSpec('real_time_factor', 1.0, 'paced: simulated seconds per wall second',
+              min_value=0.01, max_value=100.0),
+    ParamSpec('lockstep_timeout_s', 10.0, 'lockstep: wall seconds to wait for the answering '
+              'command/wind before an ERROR and exit code 3', min_value=0.01,
+              max_value=3600.0),
+    ParamSpec('use_wind_topic', False, 'true: wind from /wind/velocity and /wind/angular_rate '
+              '(the wind node); false: the scenario wind evaluated in-process'),
+    ParamSpec('command_stale_s', 0.5, 'a command stamped earlier than sim time minus this is '
+              'stale and rejected (s, sim time)', min_value=0.0, max_value=3600.0),
+    ParamSpec('command_timeout_s', 1.0, 'paced: WARN when no valid command came for this '
+              'long (s, sim time)', min_value=0.001, max_value=3600.0),
+    ParamSpec('min_subscribers', 0, 'before the first publication: matched subscriptions '
+              'every state topic needs', min_value=0, max_value=1000),
+    ParamSpec('min_odom_subscribers', 1, 'before the first publication: matched '
+              'subscriptions /aircraft/odom needs', min_value=0, max_value=1000),
+    ParamSpec('discovery_timeout_s', 30.0, 'wall seconds to wait for the subscribers (and, '
+              'lockstep, the command/wind publishers) before an ERROR and exit code 3',
+              min_value=0.1, max_value=3600.0),
+    ParamSpec('discovery_grace_s', 0.5, 'wall seconds the matches must hold before the first '
+              'publication (a match can be seen before the reader side is ready)',
+              min_value=0.0, max_value=10.0),
+    ParamSpec('duration_s', 0.0, 'simulated duration (s); <= 0: the scenario\'s',
+              max_value=3600.0),
+    ParamSpec('diagnostics_period_s', 1.0, 'wall seconds between /diagnostics statuses',
+              min_value=0.05, max_value=60.0),
+    ParamSpec('autostart', True, 'start when discovery is done; false: start paused '
+              '(call ~/pause with false)'),
+    ParamSpec('summary_file', '', 'write the run summary JSON here at the end (\'\': none)'),
+    ParamSpec('exit_ack_timeout_s', 2.0, 'at the end (or on an error): wall seconds to wait '
+              'for the last status and states to be acknowledged by their subscribers',
+              min_value=0.0, max_value=60.0),
+)
+
+# diagnostics counters of the command filter, in display order
+COMMAND_COUNTERS = ('commands_accepted', 'commands_rejected') + REASONS
+JITTER_WINDOW = 2000                 # ticks kept for the jitter percentiles
+MAX_LAG_S = 0.25                     # paced: a backlog beyond this much wall time is dropped
+MAX_CATCH_UP = 20                    # paced: periods stepped in one timer callback at most
+TICK_EARLY = 0.05                    # paced: a tick this early (fraction of it) is due
+WATCHDOG_PERIOD_S = 0.02             # discovery and lockstep-timeout checks
+
+
+@dataclass(frozen=True, slots=True)
+class DynamicsConfig:
+    """The checked parameters of the node (see :data:`PARAMETERS`)."""
+
+    scenario: str
+    mode: str
+    real_time_factor: float
+    lockstep_timeout_s: float
+    use_wind_topic: bool
+    command_stale_s: float
+    command_timeout_s: float
+    min_subscribers: int
+    min_odom_subscribers: int
+    discovery_timeout_s: float
+    discovery_grace_s: float
+    duration_s: float
+    diagnostics_period_s: float
+    autostart: bool
+    summary_file: str
+    exit_ack_timeout_s: float
+
+    @staticmethod
+    def from_values(values: Mapping[str, Any]) -> DynamicsConfig:
+        """From the values :func:`declare_parameters` returned."""
+        return DynamicsConfig(**{s.name: values[s.name] for s in PARAMETERS})
+
+    @property
+    def lockstep(self) -> bool:
+        """Whether the node waits for the answers."""
+        return self.mode == 'lockstep'
+
+
+# --- the closed loop, one control period at a time (no ROS here) --------------------------
+class ClosedLoop:
+    """:func:`terminal_sim_ros.runner.run_loop` cut at the control-period boundaries.
+
+    The same compiled calls in the same order on the same arrays: at a period start
+    :meth:`begin_period` (called by the constructor, :meth:`reset` and :meth:`advance`)
+    evaluates the scenario's wind at the airplane (in-process wind; with the wind from
+    outside only at t = 0, for the initial outputs the pilot reads) and, at t = 0, the
+    outputs of the initial state in that wind. :meth:`rows` is then what the node publishes
+    at t_k; the caller sets the commands (and the outside wind) and calls :meth:`advance`,
+    which takes the period's integration steps with ``out_at_end=False`` (the outputs the
+    next pilot call sees are those of the last step's start, as in ``run_loop``) and records
+    one history row per step. The run ends after ``duration_s`` or ``stop_hold_s`` after the
+    first stop event; :meth:`summary` is then :func:`terminal_sim_ros.runner.run_scenario`'s.
+
+    Args:
+        scn: the scenario.
+        duration_s: simulated duration; ``None``: the scenario's.
+        wind_in_process: evaluate the wind every period here (else :meth:`set_wind`).
+    """
+
+    def __init__(self, scn: Scenario, duration_s: float | None = None, *,
+                 wind_in_process: bool = True) -> None:
+        from terminal_sim_ros.runner import make_simulation
+        self.scenario = scn
+        self.sim, self.trim = make_simulation(scn)
+        self.dt_s = self.sim.dt_s
+        self.substeps = scn.run.substeps(self.dt_s)
+        self.period_s = self.dt_s * self.substeps
+        duration = duration_s if duration_s is not None else scn.run.duration_s
+        self.n_steps = int(math.ceil(duration / self.dt_s - 1e-9))
+        self.stop_hold_s = scn.run.stop_hold_s
+        self.wind_in_process = wind_in_process
+        self.wparams = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
+        self.limits = CommandLimits.from_params(self.sim.p)
+        self.initial_command = self.sim.cmd.copy()
+        nx = len(self.sim.x)
+        ny = len(self.sim.y)
+        self._o_act = 1 + nx
+        self._o_y = self._o_act + L.N_ACT
+        self._o_env = self._o_y + ny
+        self._o_cmd = self._o_env + L.N_ENV
+        self.hist = np.zeros((self.n_steps + 1, self.sim.history_width() + L.N_ACT))
+        self.yk = np.zeros_like(self.sim.y)     # outputs at the period start (published)
+        self.reset()
+
+    # state ------------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to the initial condition: time 0, initial commands, history cleared."""
+        self.sim.reset()
+        self.wstate = init_wind_state(self.scenario.wind)
+        self.wout = np.zeros(OUT_SIZE)
+        self.k = 0                         # integration steps taken
+        self.stop_time_s = -1.0
+        self.finished = False
+        self.failure = ''
+        self.modes: list[tuple[float, str]] = []
+        self.hist[:] = 0.0
+        self.begin_period()
+
+    @property
+    def time_s(self) -> float:
+        """Simulation time of the current state (``t0 + k dt`` as ``run_loop`` counts)."""
+        return 0.0 + self.k * self.dt_s
+
+    @property
+    def stamp_ns(self) -> int:
+        """The current time as a message stamp (ns)."""
+        return int(C.stamp_ns(self.time_s))
+
+    @property
+    def command(self) -> Arr:
+        """The held commands (read-only view)."""
+        v = self.sim.cmd.view()
+        v.flags.writeable = False
+        return v
+
+    def set_command(self, cmd: npt.ArrayLike) -> None:
+        """Hold ``cmd`` (validated by the caller) from now on."""
+        self.sim.cmd[:] = np.asarray(cmd, dtype=np.float64)
+
+    def set_wind(self, wind_rwy_mps: npt.ArrayLike | None = None,
+                 gust_rate_radps: npt.ArrayLike | None = None) -> None:
+        """Hold an outside wind (runway frame ``rwy``; ``None`` keeps that part)."""
+        if wind_rwy_mps is not None:
+            self.sim.env[L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3] = wind_rwy_mps
+        if gust_rate_radps is not None:
+            self.sim.env[L.E_GUST_RATE_RADPS:L.E_GUST_RATE_RADPS + 3] = gust_rate_radps
+
+    def rows(self) -> Rows:
+        """The current row (time, state, actuators, outputs ``yk`` at this state, wind,
+        commands) to publish."""
+        sim = self.sim
+        sim.time_s = self.time_s
+        return Rows(np.array([sim.time_s]), sim.x[None, :].copy(), sim.act[None, :].copy(),
+                    self.yk[None, :].copy(), sim.env[None, :].copy(), sim.cmd[None, :].copy())
+
+    # stepping -----------------------------------------------------------------------------
+    def begin_period(self) -> None:
+        """What ``run_loop`` does at a period start before the pilot (see the class doc):
+        the outputs ``yk`` at the current state in the wind in force (the wind first at
+        t = 0), then the wind at the airplane (in-process wind).
+        """
+        sim = self.sim
+        nx = len(sim.x)
+        if self.k == 0:
+            wind_step(self.wparams, self.wstate, self.time_s, sim.x, -sim.x[2],
+                      sim.y[L.Y_AIRSPEED_MPS], 0.0, self.wout)
+            for i in range(L.N_ENV):
+                sim.env[i] = self.wout[i]
+            derivatives(sim.x, sim.act, sim.env, sim.p, sim.aero_arrays, sim.work[0:nx],
+                        self.yk, True)
+            return
+        derivatives(sim.x, sim.act, sim.env, sim.p, sim.aero_arrays, sim.work[0:nx],
+                    self.yk, True)
+        if self.wind_in_process:
+            wind_step(self.wparams, self.wstate, self.time_s, sim.x, -sim.x[2],
+                      self.yk[L.Y_AIRSPEED_MPS], self.period_s, self.wout)
+            for i in range(L.N_ENV):
+                sim.env[i] = self.wout[i]
+
+    def advance(self) -> int:
+        """Take the period's steps with the held commands and wind; return the steps taken.
+
+        Ends the run (``finished``) at the duration or ``stop_hold_s`` after the stop; on a
+        NaN state sets ``failure`` and ``finished``. Otherwise the next period is begun.
+        """
+        if self.finished:
+            return 0
+        sim, hist = self.sim, self.hist
+        nx = len(sim.x)
+        o_act, o_y, o_env, o_cmd = self._o_act, self._o_y, self._o_env, self._o_cmd
+        n_y = len(sim.y)
+        taken = 0
+        for _ in range(min(self.substeps, self.n_steps - self.k)):
+            k = self.k
+            t = self.time_s
+            hist[k, 0] = t
+            hist[k, 1:1 + nx] = sim.x
+            before = sim.n_events
+            n = step(sim.x, sim.act, sim.cmd, sim.env, sim.p, sim.aero_arrays, t, self.dt_s,
+                     sim.y, sim.events, sim.n_events, sim.peaks, sim.work, sim.ywork, False)
+            if n < 0:
+                self.failure = f'the state became NaN at t = {t:.3f} s (step {k})'
+                self.finished = True
+                return taken
+            hist[k, o_act:o_act + L.N_ACT] = sim.act
+            hist[k, o_y:o_y + n_y] = sim.y
+            hist[k, o_env:o_env + L.N_ENV] = sim.env
+            hist[k, o_cmd:o_cmd + L.N_ACT] = sim.cmd
+            sim.n_events = n
+            self.k += 1
+            taken += 1
+            for e in range(before, n):
+                if sim.events[e, 1] == L.EV_STOP and self.stop_time_s < 0.0:
+                    self.stop_time_s = float(sim.events[e, 0])
+            if (self.stop_hold_s >= 0.0 and self.stop_time_s >= 0.0
+                    and self.time_s >= self.stop_time_s + self.stop_hold_s):
+                break
+        done_by_stop = (self.stop_hold_s >= 0.0 and self.stop_time_s >= 0.0
+                        and self.time_s >= self.stop_time_s + self.stop_hold_s)
+        if done_by_stop or self.k >= self.n_steps:
+            self._finish()
+        else:
+            self.begin_period()
+        return taken
+
+    def _finish(self) -> None:
+        sim = self.sim
+        nx = len(sim.x)
+        derivatives(sim.x, sim.act, sim.env, sim.p, sim.aero_arrays, sim.work[0:nx], sim.y,
+                    True)
+        row = self.hist[self.k]
+        row[0] = self.time_s
+        row[1:1 + nx] = sim.x
+        row[self._o_act:self._o_act + L.N_ACT] = sim.act
+        row[self._o_y:self._o_y + len(sim.y)] = sim.y
+        row[self._o_env:self._o_env + L.N_ENV] = sim.env
+        row[self._o_cmd:self._o_cmd + L.N_ACT] = sim.cmd
+        self.finished = True
+
+    @property
+    def final_row_published(self) -> bool:
+        """Whether the end state falls on a period start (an offline bag then holds it)."""
+        return self.finished and not self.failure and self.k % self.substeps == 0
+
+    def record_mode(self, mode: str) -> None:
+        """A pilot mode change seen at the current period start."""
+        if not self.modes or self.modes[-1][1] != mode:
+            self.modes.append((self.time_s, mode))
+
+    def summary(self, wall_s: float) -> dict[str, Any]:
+        """The run summary exactly as ``run_scenario`` builds it (``pilot_modes`` from the
+        mode changes recorded, when a pilot reported any)."""
+        taken = self.k
+        h = self.sim.history_from(self.hist[:taken + 1, :-L.N_ACT], 0, wall_s, taken)
+        h.extra['cmd'] = self.hist[:taken + 1, -L.N_ACT:].copy()
+        out = summarize(h, self.dt_s)
+        if self.modes:
+            out['pilot_modes'] = [{'time_s': t, 'mode': m} for t, m in self.modes]
+        out['control_period_s'] = self.dt_s * self.substeps
+        return out
+
+    def warm_up(self) -> None:
+        """Compile (or load from numba's cache) the calls of a period, on copies."""
+        sim = self.sim
+        c = np.copy
+        nx = len(sim.x)
+        wind_step(self.wparams, c(self.wstate), 0.0, c(sim.x), 1.0, 30.0, 0.0, c(self.wout))
+        derivatives(c(sim.x), c(sim.act), c(sim.env), sim.p, sim.aero_arrays, np.zeros(nx),
+                    c(sim.y), True)
+        step(c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p, sim.aero_arrays, 0.0,
+             self.dt_s, c(sim.y), c(sim.events), 0, c(sim.peaks), c(sim.work), c(sim.ywork),
+             False)
+
+
+def flatten_summary(summary: Mapping[str, Any]) -> dict[str, str]:
+    """The summary as diagnostics key/value strings: nested keys joined by ``.``, lists of
+    names joined by ``,`` (``touchdown.order`` = ``left,right,nose``), other lists indexed
+    (``strikes.0.point``), ``true``/``false``/``null`` as in JSON, floats as ``repr``.
+    """
+    out: dict[str, str] = {}
+
+    def walk(key: str, v: Any) -> None:
+        if isinstance(v, Mapping):
+            for k, x in v.items():
+                walk(f'{key}.{k}' if key else str(k), x)
+        elif isinstance(v, list | tuple):
+            if all(isinstance(e, str) for e in v):
+                out[key] = ','.join(v)
+            else:
+                for i, e in enumerate(v):
+                    walk(f'{key}.{i}', e)
+        elif v is None:
+            out[key] = 'null'
+        elif isinstance(v, bool):
+            out[key] = 'true' if v else 'false'
+        elif isinstance(v, float):
+            out[key] = repr(v)
+        else:
+            out[key] = str(v)
+
+    walk('', summary)
+    return out
+
+
+def _percentile_ms(values: deque[float], q: float) -> float:
+    return float(np.percentile(np.fromiter(values, float), q) * 1e3) if values else 0.0
+
+
+def _message_type(msgtype: str) -> Any:
+    pkg, _, name = msgtype.split('/')
+    return getattr(importlib.import_module(f'{pkg}.msg'), name)
+
+
+def _stamp_ns(stamp: Any) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+# --- the node -----------------------------------------------------------------------------
+class DynamicsNode(Node, ManagedNode):
+    """The rclpy adapter over :class:`ClosedLoop` (see the module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME)
+        from rclpy.clock import Clock, ClockType
+        from std_srvs.srv import SetBool, Trigger
+        cfg = DynamicsConfig.from_values(declare_parameters(self, PARAMETERS))
+        if self.get_parameter('use_sim_time').value:
+            raise NodeConfigError('parameter use_sim_time: the dynamics node publishes '
+                                  '/clock itself and must run on wall time (set it false)')
+        self.cfg = cfg
+        # statuses are stamped in simulation time, like every other message of the graph
+        self.diag = Diagnostics(self, period_s=0.0, stamp_ns=lambda: (
+            self.loop.stamp_ns if getattr(self, 'loop', None) is not None else 0))
+        self.diag.set(Diagnostics.OK, 'loading scenario')
+        try:
+            scn = load_scenario(cfg.scenario)
+            self.loop = ClosedLoop(scn, cfg.duration_s if cfg.duration_s > 0 else None,
+                                   wind_in_process=not cfg.use_wind_topic)
+        except (TerminalSimError, OSError, ValueError) as err:
+            raise NodeConfigError(f'parameter scenario: {err}') from None
+        loop = self.loop
+        self.diag.set(Diagnostics.OK, 'warming up')
+        self.diag.publish()
+        loop.warm_up()                       # before discovery and before the clock starts
+        sim = loop.sim
+        specs = tuple(s for s in T.contract(sim.leg_names, sim.point_names)
+                      if s.publisher == 'dynamics')
+        self.specs = specs
+        self.encoder = MessageEncoder(specs, sim.leg_names, sim.point_names)
+        self.pubs = {s.name: self.create_publisher(_message_type(s.msgtype), s.name,
+                                                   qos_profile(s.qos)) for s in specs}
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import String
+        self.sub_command = self.create_subscription(
+            JointState, T.COMMAND, self._on_command, qos_profile(T.SENSOR_QOS))
+        self.sub_wind = self.sub_rate = None
+        if cfg.use_wind_topic:
+            from geometry_msgs.msg import Vector3Stamped
+            self.sub_wind = self.create_subscription(
+                Vector3Stamped, T.WIND, self._on_wind, qos_profile(T.SENSOR_QOS))
+            self.sub_rate = self.create_subscription(
+                Vector3Stamped, T.WIND_RATE, self._on_wind_rate, qos_profile(T.SENSOR_QOS))
+        self.create_subscription(String, T.MODE, self._on_mode, qos_profile(T.LATCHED_QOS))
+        self.create_service(Trigger, '~/reset', self._on_reset)
+        self.create_service(SetBool, '~/pause', self._on_pause)
+
+        # run state
+        self.started = False
+        self.paused = not cfg.autostart
+        self._discovered_at: float | None = None
+        self._t_created = time.monotonic()
+        self._wait_since = 0.0              # lockstep: wall time the current wait began
+        self._answered = False              # lockstep: command stamped t_k arrived
+        self._wind_at = -1                  # stamps of the latest wind parts (ns)
+        self._rate_at = -1
+        self._last_command_sim_s = 0.0      # sim time of the latest valid command
+        self._rejected_window = 0           # rejections/clips since the last status
+        self._clipped_window = 0
+        self._t_run_start = 0.0
+        self._sim_run_start = 0.0
+        self._diag_wall = time.monotonic()
+        self._diag_sim = 0.0
+        self._jitter_s: deque[float] = deque(maxlen=JITTER_WINDOW)
+        self._ticks = 0
+        self._anchor = 0.0
+        self._tick_wall_s = loop.period_s / cfg.real_time_factor
+        self._fatal = False
+        for key in ('steps', 'sim_time_s', 'real_time_factor', 'real_time_factor_run',
+                    'tick_jitter_ms.p50', 'tick_jitter_ms.p99', 'tick_jitter_ms.max',
+                    'tick_overruns'):
+            self.diag.counters[key] = 0 if key in ('steps', 'tick_overruns') else 0.0
+        for key in COMMAND_COUNTERS + ('wind_accepted', 'wind_rejected'):
+            self.diag.counters[key] = 0
+
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(WATCHDOG_PERIOD_S, self._watchdog, clock=steady)
+        self.create_timer(cfg.diagnostics_period_s, self._publish_status, clock=steady)
+        self.tick_timer = None
+        if not cfg.lockstep:
+            self.tick_timer = self.create_timer(self._tick_wall_s, self._on_tick,
+                                                clock=steady, autostart=False)
+        self.diag.set(Diagnostics.OK, 'waiting for subscribers')
+        self.get_logger().info(
+            f'{scn.name}: {cfg.mode}, period {loop.period_s:g} s ({loop.substeps} steps of '
+            f'{loop.dt_s:g} s), {loop.n_steps} steps, wind '
+            f'{"from " + T.WIND if cfg.use_wind_topic else "in-process"}')
+
+    # --- start, discovery, timeouts ------------------------------------------------------
+    def _discovery_missing(self) -> list[str]:
+        cfg = self.cfg
+        missing = []
+        for name, pub in self.pubs.items():
+            need = cfg.min_subscribers
+            if name == T.ODOM:
+                need = max(need, cfg.min_odom_subscribers)
+            have = pub.get_subscription_count()
+            if have < need:
+                missing.append(f'{name} {have}/{need} subscribers')
+        if cfg.lockstep:
+            subs = [(T.COMMAND, self.sub_command)]
+            if cfg.use_wind_topic:
+                subs += [(T.WIND, self.sub_wind), (T.WIND_RATE, self.sub_rate)]
+            for name, sub in subs:
+                if sub is not None and sub.get_publisher_count() < 1:
+                    missing.append(f'{name} 0/1 publishers')
+        return missing
+
+    def _watchdog(self) -> None:
+        if self.exit_code is not None or self._fatal:
+            return
+        now = time.monotonic()
+        if not self.started:
+            missing = self._discovery_missing()
+            if missing:
+                self._discovered_at = None
+                self.diag.message = 'waiting for ' + ', '.join(missing)
+                if now - self._t_created > self.cfg.discovery_timeout_s:
+                    self._fail(EXIT_TIMEOUT, f'discovery timeout after '
+                               f'{self.cfg.discovery_timeout_s:g} s: ' + ', '.join(missing))
+                return
+            if self._discovered_at is None:
+                self._discovered_at = now
+            if now - self._discovered_at < self.cfg.discovery_grace_s:
+                return
+            if self.paused:
+                self.diag.message = 'paused (ready; call ~/pause false to start)'
+                return
+            self._start()
+            return
+        if self.cfg.lockstep and not self.paused and not self.loop.finished:
+            waited = now - self._wait_since
+            if waited > self.cfg.lockstep_timeout_s:
+                self._fail(EXIT_TIMEOUT, f'lockstep timeout at t={self.loop.time_s:.3f} s: '
+                           f'no {", ".join(self._lockstep_missing())} stamped '
+                           f'{self.loop.time_s:.3f} s within {self.cfg.lockstep_timeout_s:g} '
+                           f's (wall)')
+
+    def _lockstep_missing(self) -> list[str]:
+        t_ns = self.loop.stamp_ns
+        missing = [] if self._answered else [f'valid command on {T.COMMAND}']
+        if self.cfg.use_wind_topic:
+            if self._wind_at != t_ns:
+                missing.append(f'wind on {T.WIND}')
+            if self._rate_at != t_ns:
+                missing.append(f'gust rates on {T.WIND_RATE}')
+        return missing
+
+    def _start(self) -> None:
+        self.started = True
+        self._t_run_start = time.monotonic()
+        self._sim_run_start = self.loop.time_s
+        self._diag_wall = self._t_run_start
+        self._diag_sim = self.loop.time_s
+        self.diag.set(Diagnostics.OK, f'running t={self.loop.time_s:.2f} s')
+        self._begin_wait()
+        self._publish_state()
+        if self.cfg.lockstep:
+            self._try_advance()
+        else:
+            self._rebase_schedule()
+
+    def _rebase_schedule(self) -> None:
+        self._anchor = time.monotonic()
+        self._ticks = 0
+        if self.tick_timer is not None and self.started:
+            self.tick_timer.reset()
+
+    def _begin_wait(self) -> None:
+        self._wait_since = time.monotonic()
+        self._answered = False
+
+    # --- inputs ----------------------------------------------------------------------------
+    def _on_command(self, msg: Any) -> None:
+        loop = self.loop
+        r = filter_command(list(msg.name), list(msg.position),
+                           stamp_ns=_stamp_ns(msg.header.stamp), now_ns=loop.stamp_ns,
+                           held=loop.command, limits=loop.limits,
+                           stale_s=self.cfg.command_stale_s)
+        for reason, n in r.counts.items():
+            self.diag.count(reason, n)
+        self._clipped_window += r.counts.get('clipped', 0)
+        if not r.valid:
+            self.diag.count('commands_rejected')
+            self._rejected_window += 1
+            return
+        if any(k != 'clipped' for k in r.counts):
+            self._rejected_window += 1              # some entries were rejected
+        self.diag.count('commands_accepted')
+        loop.set_command(r.command)
+        self._last_command_sim_s = loop.time_s
+        if _stamp_ns(msg.header.stamp) == loop.stamp_ns:
+            self._answered = True
+            if self.cfg.lockstep:
+                self._try_advance()
+
+    def _wind_vector(self, msg: Any) -> Arr | None:
+        v = np.array([msg.vector.x, msg.vector.y, msg.vector.z])
+        stamp = _stamp_ns(msg.header.stamp)
+        if not np.all(np.isfinite(v)) or stamp > self.loop.stamp_ns + 1:
+            self.diag.count('wind_rejected')
+            return None
+        self.diag.count('wind_accepted')
+        return C.rwy_from_runway(v)
+
+    def _on_wind(self, msg: Any) -> None:
+        v = self._wind_vector(msg)
+        if v is not None:
+            self.loop.set_wind(wind_rwy_mps=v)
+            self._wind_at = _stamp_ns(msg.header.stamp)
+            if self.cfg.lockstep:
+                self._try_advance()
+
+    def _on_wind_rate(self, msg: Any) -> None:
+        v = self._wind_vector(msg)
+        if v is not None:
+            self.loop.set_wind(gust_rate_radps=v)
+            self._rate_at = _stamp_ns(msg.header.stamp)
+            if self.cfg.lockstep:
+                self._try_advance()
+
+    def _on_mode(self, msg: Any) -> None:
+        self.loop.record_mode(str(msg.data))
+
+    # --- stepping --------------------------------------------------------------------------
+    def _try_advance(self) -> None:
+        """Lockstep: step the period once every answer stamped t_k is in."""
+        if (not self.started or self.paused or self.loop.finished or self._fatal
+                or self.exit_code is not None or self._lockstep_missing()):
+            return
+        self._advance_and_publish()
+
+    def _on_tick(self) -> None:
+        """Paced: step the periods due by now.
+
+        Late ticks are caught up (at most :data:`MAX_CATCH_UP` in one callback, the rest in
+        the next ones), so the real-time factor holds through short stalls; a backlog of
+        more than :data:`MAX_LAG_S` of wall time is dropped and counted (``tick_overruns``).
+        """
+        if not self.started or self.paused or self.loop.finished or self._fatal:
+            return
+        now = time.monotonic()
+        due = int((now - self._anchor) / self._tick_wall_s + TICK_EARLY) - self._ticks
+        if due <= 0:
+            return
+        max_due = max(1, int(MAX_LAG_S / self._tick_wall_s))
+        if due > max_due:
+            self.diag.count('tick_overruns', due - max_due)
+            self._anchor += (due - max_due) * self._tick_wall_s     # drop the backlog
+            due = max_due
+        for _ in range(min(due, MAX_CATCH_UP)):
+            self._ticks += 1
+            self._jitter_s.append(now - (self._anchor + self._ticks * self._tick_wall_s))
+            self._advance_and_publish()
+            if self.loop.finished or self._fatal:
+                return
+
+    def _advance_and_publish(self) -> None:
+        loop = self.loop
+        n = loop.advance()
+        self.diag.count('steps', n)
+        if loop.failure:
+            self._fail(EXIT_FAILED, loop.failure)
+            return
+        if loop.finished:
+            if loop.final_row_published:
+                self._publish_state()
+            self._finish()
+            return
+        self._begin_wait()
+        self._publish_state()
+
+    def _publish_state(self) -> None:
+        """The row of the current period start on every state topic, ``/clock`` first."""
+        loop = self.loop
+        rows = loop.rows()
+        fields = topic_fields(rows, loop.sim.p, loop.sim.leg_names, loop.sim.point_names)
+        for s in self.specs:
+            self.pubs[s.name].publish(self.encoder.encode(s.name, 1, fields[s.name])[0])
+
+    # --- end -------------------------------------------------------------------------------
+    def _finish(self) -> None:
+        loop = self.loop
+        wall = time.monotonic() - self._t_run_start
+        summary = loop.summary(wall)
+        self._update_counters(time.monotonic())
+        self.diag.extra = flatten_summary(summary)
+        self.diag.set(Diagnostics.OK, f'finished t={loop.time_s:.2f} s'
+                      + (' (stopped)' if summary.get('stopped') else ''))
+        self.diag.publish()
+        self._wait_acked()
+        if self.cfg.summary_file:
+            try:
+                path = Path(self.cfg.summary_file)
+                path.write_text(json.dumps(summary, indent=2) + '\n')
+            except OSError as err:
+                self._fail(EXIT_FAILED, f'summary_file: {err}')
+                return
+        self.request_exit(EXIT_OK, f'finished t={loop.time_s:.3f} s, {loop.k} steps in '
+                          f'{wall:.2f} s wall')
+
+    def _fail(self, code: int, reason: str) -> None:
+        self._fatal = True
+        self._update_counters(time.monotonic())
+        self.diag.set(Diagnostics.ERROR, reason)
+        self.diag.publish()
+        self.get_logger().error(reason)
+        self._wait_acked()
+        self.request_exit(code, reason)
+
+    def _wait_acked(self) -> None:
+        from rclpy.duration import Duration
+        end = time.monotonic() + self.cfg.exit_ack_timeout_s
+        pubs = [getattr(self.diag, '_pub', None), *self.pubs.values()]
+        for pub in pubs:
+            left = end - time.monotonic()
+            if pub is None or left <= 0:
+                continue
+            pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
+
+    # --- services --------------------------------------------------------------------------
+    def _on_reset(self, _req: Any, resp: Any) -> Any:
+        if self.loop.finished or self._fatal:
+            resp.success = False
+            resp.message = 'the run has ended'
+            return resp
+        self.loop.reset()
+        self._wind_at = self._rate_at = -1
+        self._last_command_sim_s = 0.0
+        self._jitter_s.clear()
+        resp.success = True
+        resp.message = 'reset to t=0'
+        if self.started:
+            self._sim_run_start = 0.0
+            self._t_run_start = time.monotonic()
+            self._diag_wall, self._diag_sim = self._t_run_start, 0.0
+            self._begin_wait()
+            self._publish_state()
+            self._rebase_schedule()
+        return resp
+
+    def _on_pause(self, req: Any, resp: Any) -> Any:
+        pause = bool(req.data)
+        was = self.paused
+        self.paused = pause
+        resp.success = True
+        resp.message = (f'paused at t={self.loop.time_s:.3f} s' if pause
+                        else f'running from t={self.loop.time_s:.3f} s')
+        if was and not pause and self.started:
+            self._wait_since = time.monotonic()       # the lockstep wait starts afresh
+            self._rebase_schedule()
+            if self.cfg.lockstep:
+                self._try_advance()
+        return resp
+
+    # --- diagnostics -----------------------------------------------------------------------
+    def _update_counters(self, now: float) -> None:
+        d = self.diag.counters
+        loop = self.loop
+        d['sim_time_s'] = loop.time_s
+        dt_wall = now - self._diag_wall
+        if self.started and dt_wall > 0:
+            d['real_time_factor'] = (loop.time_s - self._diag_sim) / dt_wall
+            run_wall = now - self._t_run_start
+            if run_wall > 0:
+                d['real_time_factor_run'] = (loop.time_s - self._sim_run_start) / run_wall
+        self._diag_wall, self._diag_sim = now, loop.time_s
+        if self._jitter_s:
+            d['tick_jitter_ms.p50'] = _percentile_ms(self._jitter_s, 50)
+            d['tick_jitter_ms.p99'] = _percentile_ms(self._jitter_s, 99)
+            d['tick_jitter_ms.max'] = max(self._jitter_s) * 1e3
+
+    def _publish_status(self) -> None:
+        if self._fatal or self.exit_code is not None:
+            return
+        self._update_counters(time.monotonic())
+        t = self.loop.time_s
+        level, message = Diagnostics.OK, self.diag.message
+        if self.started:
+            message = f'paused t={t:.2f} s' if self.paused else f'running t={t:.2f} s'
+            if self._rejected_window or self._clipped_window:
+                level = Diagnostics.WARN
+                message += (f'; {self._rejected_window} commands rejected, '
+                            f'{self._clipped_window} values clipped since the last status')
+            silent_s = t - self._last_command_sim_s
+            if (not self.cfg.lockstep and not self.paused
+                    and silent_s > self.cfg.command_timeout_s):
+                level = Diagnostics.WARN
+                message += f'; no command for {silent_s:.1f} s'
+        self._rejected_window = self._clipped_window = 0
+        self.diag.set(level, message)
+        self.diag.publish()
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``dynamics_node`` (``--ros-args -p scenario:=...``)."""
+    return run_node(DynamicsNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

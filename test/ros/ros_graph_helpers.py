@@ -1,0 +1,58 @@
+"""Helpers of the DDS tests: our node modules as subprocesses, polling.
+
+(A module name of its own: ``conftest`` is ambiguous when the whole suite is collected.)
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+
+class NodeProcess:
+    """One node of ours as a separate process (``python -m terminal_sim_ros.nodes.<module>``)."""
+
+    def __init__(self, module: str, params: dict[str, object] | None = None,
+                 extra: Sequence[str] = (), log_dir: Path | None = None) -> None:
+        args = [sys.executable, '-m', f'terminal_sim_ros.nodes.{module}', *extra]
+        if params:
+            args.append('--ros-args')
+            for k, v in params.items():
+                val = ('true' if v else 'false') if isinstance(v, bool) else str(v)
+                args += ['-p', f'{k}:={val}']
+        self.module = module
+        out = subprocess.PIPE if log_dir is None else open(log_dir / f'{module}.log', 'wb')
+        self.proc = subprocess.Popen(args, stdout=out, stderr=subprocess.STDOUT,
+                                     env=dict(os.environ, PYTHONUNBUFFERED='1'))
+
+    def wait(self, timeout_s: float) -> int:
+        return self.proc.wait(timeout=timeout_s)
+
+    def stop(self, sig: int = signal.SIGINT, timeout_s: float = 10.0) -> int:
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig)
+            try:
+                return self.proc.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+        return self.proc.wait()
+
+    def output(self) -> str:
+        if self.proc.stdout is None:
+            return ''
+        return self.proc.stdout.read().decode(errors='replace') if self.proc.poll() is not None else ''
+
+
+def wait_until(pred, timeout_s: float, step_s: float = 0.05) -> bool:
+    """Poll ``pred()`` until true or ``timeout_s`` passes."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(step_s)
+    return bool(pred())
