@@ -37,12 +37,13 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
              dt: float, n_steps: int, hold_after_stop_s: float, y: Arr, events: Arr,
              n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, wparams: Arr,
              wstate: Arr, wout: Arr, pilot_on: bool, pparams: Arr, pstate: Arr,
-             mode_events: Arr, substeps: int) -> tuple[int, int, int]:
+             mode_events: Arr, substeps: int, yk: Arr) -> tuple[int, int, int]:
     """Run up to ``n_steps``; each row of ``hist`` is t, x, act, y, env, cmd at a step's start.
 
-    Every ``substeps`` steps (one control period) the wind model is evaluated at the
-    airplane and, with ``pilot_on``, the pilot law sets the commands from the state and the
-    outputs of the previous step; both hold over the period (the node graph does the same
+    Every ``substeps`` steps (one control period) the outputs ``yk`` are evaluated at the
+    current state in the wind in force, the wind model is evaluated at the airplane (first
+    the wind, then ``yk``, at the start of the run) and, with ``pilot_on``, the pilot law
+    sets the commands from the state and ``yk``; wind and commands hold over the period (the node graph does the same
     exchange once per period). Each change of the pilot's mode is a row (time, mode) of
     ``mode_events``. Ends ``hold_after_stop_s`` after the first stop event (negative:
     never). Returns the steps taken (-1 - k on a NaN at step k), the count of events and
@@ -62,15 +63,20 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     dt_ctrl = dt * substeps
     for k in range(n_steps):
         if k % substeps == 0:
-            wind_step(wparams, wstate, t, x, -x[2], y[L.Y_AIRSPEED_MPS],
-                      dt_ctrl if k > 0 else 0.0, wout)
-            for i in range(L.N_ENV):
-                env[i] = wout[i]
+            # a control period starts: the outputs at this state (in the wind in force) are
+            # what the wind model and the pilot read, and what a live graph publishes
             if k == 0:
-                # outputs of the initial state in the initial wind (the pilot reads them)
-                derivatives(x, act, env, p, aero, work[0:nx], y, True)
+                wind_step(wparams, wstate, t, x, -x[2], y[L.Y_AIRSPEED_MPS], 0.0, wout)
+                for i in range(L.N_ENV):
+                    env[i] = wout[i]
+                derivatives(x, act, env, p, aero, work[0:nx], yk, True)
+            else:
+                derivatives(x, act, env, p, aero, work[0:nx], yk, True)
+                wind_step(wparams, wstate, t, x, -x[2], yk[L.Y_AIRSPEED_MPS], dt_ctrl, wout)
+                for i in range(L.N_ENV):
+                    env[i] = wout[i]
             if pilot_on:
-                new_mode = pilot_step(pparams, pstate, t, dt_ctrl, x, y, act, cmd)
+                new_mode = pilot_step(pparams, pstate, t, dt_ctrl, x, yk, act, cmd)
                 if new_mode != mode and n_modes < mode_events.shape[0]:
                     mode_events[n_modes, 0] = t
                     mode_events[n_modes, 1] = new_mode
@@ -152,7 +158,8 @@ def run_scenario(scn: Scenario, dt_s: float | None = None,
     taken, n_ev, n_modes = run_loop(
         sim.x, sim.act, sim.cmd, sim.env, sim.p, sim.aero_arrays, sim.time_s, dt, n_steps,
         scn.run.stop_hold_s, sim.y, sim.events, sim.n_events, sim.peaks, sim.work, sim.ywork,
-        hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events, substeps)
+        hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events, substeps,
+        np.zeros_like(sim.y))
     wall = time.perf_counter() - t0
     if taken < 0:
         raise NumericalError(f'{scn.name}: the state became NaN at step {-taken - 1}')
@@ -177,7 +184,7 @@ def _warm_up(sim: Simulation, hist: Arr, wparams: Arr, wstate: Arr, wout: Arr,
     run_loop(c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p, sim.aero_arrays,
              sim.time_s, sim.dt_s, 0, -1.0, c(sim.y), c(sim.events), 0, c(sim.peaks),
              c(sim.work), c(sim.ywork), c(hist[:1]), wparams, c(wstate), c(wout), pilot_on,
-             pparams, c(pstate), c(mode_events), substeps)
+             pparams, c(pstate), c(mode_events), substeps, c(sim.y))
 
 
 def pilot_arrays(scn: Scenario, sim: Simulation, tr: TrimResult | None
