@@ -107,8 +107,22 @@ class Rows:
 
 
 def _stamp(rows: Rows, prefix: str = 'header.stamp') -> Fields:
-    sec, nsec = C.sec_nanosec(C.stamp_ns(rows.time_s))
+    # one conversion per Rows object: every topic of an instant carries the same stamp
+    cached = rows.__dict__.get('_sec_nanosec')
+    if cached is None:
+        cached = C.sec_nanosec(C.stamp_ns(rows.time_s))
+        object.__setattr__(rows, '_sec_nanosec', cached)
+    sec, nsec = cached
     return {f'{prefix}.sec': sec, f'{prefix}.nanosec': nsec}
+
+
+def _cross(a: Arr, b: Arr) -> Arr:
+    """Row-wise cross product of (n, 3) arrays (np.cross costs ~20 us a call on one row)."""
+    out = np.empty_like(b)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def _xyz(prefix: str, v: Arr) -> Fields:
@@ -172,7 +186,7 @@ def topic_fields(rows: Rows, params: Arr, leg_names: tuple[str, ...],
     arms = leg_moment_arms_m(params, rows, n_legs)
     for i, name in enumerate(leg_names):
         f_frd = leg[:, i, L.YL_FORCE_BODY_N:L.YL_FORCE_BODY_N + 3]
-        m_frd = np.cross(arms[:, i, :], f_frd)
+        m_frd = _cross(arms[:, i, :], f_frd)
         out[T.wrench_topic(name)] = (_stamp(rows) | _xyz('wrench.force', C.flu_from_frd(f_frd))
                                      | _xyz('wrench.torque', C.flu_from_frd(m_frd)))
     base = L.Y_LEG0 + L.NY_LEG * n_legs

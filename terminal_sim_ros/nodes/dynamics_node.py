@@ -116,7 +116,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
 
 # diagnostics counters of the command filter, in display order
 COMMAND_COUNTERS = ('commands_accepted', 'commands_rejected') + REASONS
-JITTER_WINDOW = 2000                 # ticks kept for the jitter percentiles
+JITTER_WINDOW = 100_000              # ticks kept for the jitter percentiles (33 min at 50 Hz)
 MAX_LAG_S = 0.25                     # paced: a backlog beyond this much wall time is dropped
 MAX_CATCH_UP = 20                    # paced: periods stepped in one timer callback at most
 TICK_EARLY = 0.05                    # paced: a tick this early (fraction of it) is due
@@ -702,6 +702,16 @@ class DynamicsNode(Node, ManagedNode):
         wall = time.monotonic() - self._t_run_start
         summary = loop.summary(wall)
         self._update_counters(time.monotonic())
+        graph: dict[str, object] = {
+            'mode': self.cfg.mode, 'wall_s': wall, 'sim_time_s': loop.time_s,
+            'real_time_factor': loop.time_s / wall if wall > 0 else float('nan'),
+            'control_period_s': loop.period_s}
+        if self._jitter_s:
+            graph['tick_jitter_ms'] = {'p50': _percentile_ms(self._jitter_s, 50),
+                                       'p99': _percentile_ms(self._jitter_s, 99),
+                                       'max': max(self._jitter_s) * 1e3,
+                                       'ticks': len(self._jitter_s)}
+        summary['graph'] = graph
         self.diag.extra = flatten_summary(summary)
         self.diag.set(Diagnostics.OK, f'finished t={loop.time_s:.2f} s'
                       + (' (stopped)' if summary.get('stopped') else ''))
