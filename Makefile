@@ -34,8 +34,11 @@ $(STAMP): $(PY) setup.py requirements.txt requirements-dev.txt requirements-ros.
 
 install: $(STAMP)
 
+# the 8 m/s crosswind landing through the node graph (separate processes, DDS on this
+# machine only), recorded; prints the bag and the summary read back from it
+DEMO_BAG ?= demo_bags/crosswind_8mps_$(shell date +%Y%m%d_%H%M%S)
 demo: $(STAMP)
-	$(VENV)/bin/terminal-sim sim calm_no_flare
+	$(VENV)/bin/terminal-sim launch crosswind_8mps --lockstep --record $(DEMO_BAG)
 
 test: $(STAMP)
 	TERMINAL_SIM_REQUIRE_NETNS=1 $(ISOLATE) sh -c 'ip link set lo up && exec $(PY) -m pytest -q $(PYTEST_ARGS)'

@@ -1,8 +1,9 @@
 """The ``terminal-sim`` command.
 
 Subcommands: ``sim`` (run a scenario offline), ``trim`` (a steady flight condition),
-``modes`` (the dynamic modes at a trim), ``analyze`` (the metrics of a recorded bag) and ``sweep``
-(a parametric sweep of landings on Dask). Bad arguments and bad files print one line
+``modes`` (the dynamic modes at a trim), ``analyze`` (the metrics of a recorded bag),
+``sweep`` (a parametric sweep of landings on Dask) and ``report`` (the figures of the
+reference work). Bad arguments and bad files print one line
 (``terminal-sim: error: ...``) and exit with code 2.
 """
 
@@ -201,6 +202,17 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_report(args: argparse.Namespace) -> int:
+    from terminal_sim_ros.analysis.report import write_report
+    rep = write_report(args.out, sweep_results=args.sweep_results, dt_s=args.dt_s,
+                       workers=args.workers)
+    for path in rep.files:
+        print(f'wrote {path}')
+    for line in rep.summary:
+        print(line)
+    return 0
+
+
 def _add_trim_args(p: argparse.ArgumentParser) -> None:
     p.add_argument('--aircraft', required=True, help='aircraft name or YAML file')
     p.add_argument('--aero', default=None, help='aero database name or file (default: the '
@@ -265,6 +277,23 @@ def build_parser() -> argparse.ArgumentParser:
                    help='results directory (results.parquet, results.csv; summary.json for a '
                    'Monte Carlo sweep)')
     p.set_defaults(func=_cmd_sweep)
+    from terminal_sim_ros.launcher import add_launch_subcommand
+    add_launch_subcommand(sub, _positive)
+    p = sub.add_parser('report', help='figures of the reference work from our runs',
+                       description='Run calm_no_flare with and without ground effect and '
+                       'crosswind_8mps, and draw their figures; draw contour maps of a '
+                       'finished wingtip-clearance sweep (or run it); write numbers.csv.')
+    p.add_argument('--out', default='report', metavar='DIR',
+                   help='output directory (default: report)')
+    p.add_argument('--sweep-results', default=None, metavar='DIR',
+                   help='a finished grid sweep (results.parquet from terminal-sim sweep '
+                   '--out DIR); default: run config/sweeps/wingtip_clearance.yaml into '
+                   'OUT/sweep')
+    p.add_argument('--dt-s', type=_positive, default=None,
+                   help='step of the offline runs (default: scenario)')
+    p.add_argument('--workers', type=_workers, default=2, metavar='N',
+                   help='worker processes when the sweep runs here (default 2)')
+    p.set_defaults(func=_cmd_report)
     return parser
 
 

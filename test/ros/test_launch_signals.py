@@ -1,0 +1,54 @@
+"""`terminal-sim launch` forwards a signal: every node stops, the bag is closed and reads."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from ros_graph_helpers import wait_until
+
+
+def _processes_mentioning(text: str) -> list[int]:
+    found = []
+    for pid in os.listdir('/proc'):
+        if not pid.isdigit():
+            continue
+        try:
+            cmd = Path(f'/proc/{pid}/cmdline').read_bytes().replace(b'\0', b' ').decode()
+        except OSError:
+            continue
+        if text in cmd:
+            found.append(int(pid))
+    return found
+
+
+def test_sigint_stops_the_graph_and_closes_the_bag(tmp_path: Path) -> None:
+    bag = tmp_path / 'flight'
+    logs = tmp_path / 'logs'
+    launcher = subprocess.Popen(
+        [sys.executable, '-m', 'terminal_sim_ros.cli', 'launch', 'crosswind_8mps',
+         '--record', str(bag), '--log-dir', str(logs)],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    try:
+        mcap = bag / 'flight_0.mcap'
+        # recording under way: chunks reach the file
+        assert wait_until(lambda: mcap.exists() and mcap.stat().st_size > 20_000, 90.0), \
+            '\n'.join(p.read_text(errors='replace')[-2000:] for p in logs.glob('*.log'))
+        # the launcher, the recorder (its output) and the dynamics node (its summary file)
+        assert len(_processes_mentioning(str(tmp_path))) >= 3
+        launcher.send_signal(signal.SIGINT)
+        out, _ = launcher.communicate(timeout=60)
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert launcher.returncode == 130, out.decode(errors='replace')
+    time.sleep(0.2)
+    assert _processes_mentioning(str(tmp_path)) == []
+    assert (bag / 'metadata.yaml').is_file()
+    from terminal_sim_ros.bag.reader import read_bag, topic_counts
+    counts = topic_counts(read_bag(bag))
+    assert counts['/aircraft/odom'] > 10 and counts['/clock'] == counts['/aircraft/odom']
