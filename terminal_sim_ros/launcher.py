@@ -129,13 +129,29 @@ def _pump(stream: IO[bytes], name: str, log: IO[bytes], echo: bool) -> None:
     stream.close()
 
 
+def _die_with_parent() -> None:
+    """In the child: get SIGTERM when the launcher dies, even by SIGKILL (Linux prctl)."""
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        pr_set_pdeathsig = 1
+        libc.prctl(pr_set_pdeathsig, signal.SIGTERM, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
 def start_node(name: str, params: dict[str, Any], log_dir: Path, echo: bool,
                env: dict[str, str]) -> NodeRun:
-    """Start one node process with its output going to ``log_dir/<name>.log``."""
+    """Start one node process with its output going to ``log_dir/<name>.log``.
+
+    Each node runs in its own session (a Ctrl-C at the terminal reaches only the launcher,
+    which stops the nodes in order) and gets SIGTERM should the launcher die.
+    """
     log_path = log_dir / f'{name}.log'
     log = open(log_path, 'wb')
     proc = subprocess.Popen(node_command(name, params), stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, env=env, start_new_session=True)
+                            stderr=subprocess.STDOUT, env=env, start_new_session=True,
+                            preexec_fn=_die_with_parent)
     assert proc.stdout is not None
     t = threading.Thread(target=_pump, args=(proc.stdout, name, log, echo), daemon=True)
     t.start()

@@ -44,7 +44,11 @@ def test_sigint_stops_the_graph_and_closes_the_bag(tmp_path: Path) -> None:
         out, _ = launcher.communicate(timeout=60)
     finally:
         if launcher.poll() is None:
-            launcher.kill()
+            launcher.send_signal(signal.SIGINT)
+            try:
+                launcher.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                launcher.kill()
     assert launcher.returncode == 130, out.decode(errors='replace')
     time.sleep(0.2)
     assert _processes_mentioning(str(tmp_path)) == []
@@ -52,3 +56,19 @@ def test_sigint_stops_the_graph_and_closes_the_bag(tmp_path: Path) -> None:
     from terminal_sim_ros.bag.reader import read_bag, topic_counts
     counts = topic_counts(read_bag(bag))
     assert counts['/aircraft/odom'] > 10 and counts['/clock'] == counts['/aircraft/odom']
+
+
+def test_nodes_stop_when_the_launcher_is_killed(tmp_path: Path) -> None:
+    """SIGKILL of the launcher (no chance to forward anything): the nodes still go."""
+    logs = tmp_path / 'logs'
+    launcher = subprocess.Popen(
+        [sys.executable, '-m', 'terminal_sim_ros.cli', 'launch', 'crosswind_8mps',
+         '--log-dir', str(logs)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        assert wait_until(lambda: len(_processes_mentioning(str(tmp_path))) >= 2, 60.0)
+        time.sleep(1.0)
+    finally:
+        launcher.kill()
+        launcher.wait()
+    assert wait_until(lambda: _processes_mentioning(str(tmp_path)) == [], 20.0), \
+        _processes_mentioning(str(tmp_path))
