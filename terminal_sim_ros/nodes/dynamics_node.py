@@ -105,7 +105,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec('duration_s', 0.0, 'simulated duration (s); <= 0: the scenario\'s',
               max_value=3600.0),
     ParamSpec('diagnostics_period_s', 1.0, 'wall seconds between /diagnostics statuses',
-              min_value=0.05, max_value=60.0),
+              min_value=0.01, max_value=60.0),
     ParamSpec('autostart', True, 'start when discovery is done; false: start paused '
               '(call ~/pause with false)'),
     ParamSpec('summary_file', '', 'write the run summary JSON here at the end (\'\': none)'),

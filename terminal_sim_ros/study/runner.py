@@ -3,12 +3,20 @@
 By default the cases run on a :class:`distributed.LocalCluster` of ``workers`` processes
 (one thread each) bound to 127.0.0.1 only; ``scheduler`` connects to an existing scheduler
 instead; ``workers=1`` without a scheduler runs them one by one in this process, without
-Dask. The table is rewritten after every batch of finished cases (and when the sweep stops
-for any reason), so a killed sweep keeps its finished rows; a rerun skips the cases whose
-id already has an ``ok`` row and reruns the failed and missing ones. Rows of cases that are
+Dask. The table is rewritten at most once a second while cases finish (and always when the
+sweep stops, for any reason), so a killed sweep keeps all but its last second of finished
+rows; a rerun skips the cases whose id already has an ``ok`` row and reruns the failed and
+missing ones. Rows of cases that are
 not in the current sweep are dropped from the table. A Monte Carlo sweep
 (:mod:`~terminal_sim_ros.study.monte_carlo`) reuses a row only if its sampled inputs are
 the case's, and also writes its exceedance summary to ``DIR/summary.json``.
+
+Throughput (``bench/bench_sweep.py``): on Dask, each task runs a small batch of cases
+(:func:`batch_size`) and every worker is warmed once (imports, the numba cache) before the
+first task, so per-case scheduling and the first-call load are not paid per case (a worker
+lost in the middle of a task gives failed rows for the cases of that task, which a rerun
+retries); the table is written by time, not per case (a write of a 1,000-row table costs
+about 10 ms).
 """
 
 from __future__ import annotations
@@ -38,6 +46,10 @@ SUMMARY_NAME = 'summary.json'
 TEXT_COLUMNS = ('case_id', 'status', 'error', 'strikes')
 INT_COLUMNS = ('index', 'turbulence_seed')
 LOOPBACK = '127.0.0.1'
+FLUSH_INTERVAL_S = 1.0
+"""Least time between two writes of the table while cases finish (s)."""
+MAX_BATCH = 4
+"""Most cases in one Dask task."""
 
 
 @dataclass(frozen=True)
@@ -128,8 +140,9 @@ def _progress_line(done: int, total: int, row: Row) -> str:
     return f'terminal-sim sweep: [{done:{len(str(total))}d}/{total}] {row["case_id"]} {what}\n'
 
 
-def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *, scheduler: str | None = None,
-              workers: int = 2, flush_every: int | None = None,
+def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
+              scheduler: str | None = None, workers: int = 2, flush_every: int | None = None,
+              flush_interval_s: float = FLUSH_INTERVAL_S,
               progress: bool | IO[str] = True) -> SweepResult:
     """Run the cases of ``spec`` not yet done in ``out_dir`` and write the table.
 
@@ -138,7 +151,9 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *, schedule
         out_dir: results directory (created if missing).
         scheduler: address of a running Dask scheduler; None starts a local cluster.
         workers: worker processes of the local cluster (1: run in this process).
-        flush_every: finished cases between writes of the table (default: ``workers``).
+        flush_every: finished cases between writes of the table (default: by time).
+        flush_interval_s: least time between writes while cases finish, when
+            ``flush_every`` is None (s); the table is always written at the end.
         progress: where a line per finished case goes (True: stderr, False: nowhere).
 
     Raises:
@@ -165,8 +180,7 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *, schedule
                 rows[str(rec['case_id'])] = {k: rec[k] for k in columns}
     reused = len(rows)
     todo = [c for c in cases if c['case_id'] not in rows]
-    batch = flush_every if flush_every is not None else workers
-    state = {'pending': 0}
+    state = {'pending': 0, 'last': time.perf_counter()}
     stream: IO[str] | None
     if isinstance(progress, bool):
         stream = sys.stderr if progress else None
@@ -179,12 +193,17 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *, schedule
             stream.write(_progress_line(len(rows) - reused, len(todo), row))
             stream.flush()
         state['pending'] += 1
-        if state['pending'] >= batch:
+        if flush_every is not None:
+            due = state['pending'] >= flush_every
+        else:
+            due = time.perf_counter() - state['last'] >= flush_interval_s
+        if due:
             flush()
 
     def flush() -> None:
         _write(make_table([rows[i] for i in order if i in rows], columns), parquet, csv)
         state['pending'] = 0
+        state['last'] = time.perf_counter()
 
     try:
         if not todo:
@@ -208,16 +227,23 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *, schedule
                        summary)
 
 
+def local_cluster(workers: int) -> Any:
+    """The local Dask cluster of a sweep: ``workers`` processes of one thread each, scheduler
+    and workers on 127.0.0.1 only, no dashboard (close it when done)."""
+    from distributed import LocalCluster
+    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                        host=LOOPBACK, dashboard_address=None, protocol='tcp')
+
+
 def _connect(scheduler: str | None, workers: int) -> tuple[Any, Any]:
-    from distributed import Client, LocalCluster
+    from distributed import Client
     if scheduler is not None:
         try:
             return Client(scheduler, timeout='10s'), None
         except (OSError, TimeoutError, ValueError) as err:
             raise SweepError(f'cannot connect to the Dask scheduler {scheduler} '
                              f'({type(err).__name__}: {err})') from None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           host=LOOPBACK, dashboard_address=None, protocol='tcp')
+    cluster = local_cluster(workers)
     try:
         return Client(cluster), cluster
     except BaseException:
@@ -225,25 +251,57 @@ def _connect(scheduler: str | None, workers: int) -> tuple[Any, Any]:
         raise
 
 
+def batch_size(cases: int, workers: int) -> int:
+    """Cases per Dask task: at least four tasks a worker, at most :data:`MAX_BATCH` cases."""
+    return max(1, min(MAX_BATCH, cases // (4 * max(1, workers))))
+
+
+def run_batch(run_case: Any, cases: list[Case]) -> list[Row]:
+    """Run several cases in one task (a worker's unit of work); rows in case order."""
+    return [run_case(case) for case in cases]
+
+
+def warm_worker() -> float:
+    """Import the model and load its compiled functions (numba cache) once, in a worker.
+
+    Runs a two-step landing of the shipped ``crosswind_8mps`` scenario (pilot and wind
+    on), so the first case of the worker is not slower than the others. Returns the
+    seconds it took.
+    """
+    t0 = time.perf_counter()
+    from terminal_sim_ros.runner import run_scenario
+    from terminal_sim_ros.scenario import load_scenario
+    run_scenario(load_scenario('crosswind_8mps'), duration_s=0.01)
+    return time.perf_counter() - t0
+
+
 def _run_dask(todo: list[Case], finish: Any, run_case: Any, *, scheduler: str | None,
               workers: int, mc: bool) -> None:
     from distributed import as_completed
     client, cluster = _connect(scheduler, workers)
     try:
+        n_workers = len(client.scheduler_info().get('workers', {})) or workers
+        try:
+            client.run(warm_worker)
+        except Exception:  # noqa: BLE001 - warming is an optimisation; a case reports errors
+            pass
+        size = batch_size(len(todo), n_workers)
         tag = uuid.uuid4().hex[:8]
-        by_key: dict[str, Case] = {}
+        by_key: dict[str, list[Case]] = {}
         futures = []
-        for case in todo:
-            key = f'terminal-sim-case-{case["case_id"]}-{tag}'
-            by_key[key] = case
-            futures.append(client.submit(run_case, case, key=key, pure=False))
+        for first in range(0, len(todo), size):
+            batch = todo[first:first + size]
+            key = f'terminal-sim-cases-{batch[0]["case_id"]}-{len(batch)}-{tag}'
+            by_key[key] = batch
+            futures.append(client.submit(run_batch, run_case, batch, key=key, pure=False))
         for fut in as_completed(futures):
             try:
-                row = fut.result()
-            except Exception as err:  # noqa: BLE001 - a lost worker is a failed row
+                rows = fut.result()
+            except Exception as err:  # noqa: BLE001 - a lost worker gives failed rows
                 fail = monte_carlo.failed_row if mc else grid.failed_row
-                row = fail(by_key[fut.key], f'{type(err).__name__}: {err}')
-            finish(row)
+                rows = [fail(case, f'{type(err).__name__}: {err}') for case in by_key[fut.key]]
+            for row in rows:
+                finish(row)
     finally:
         client.close()
         if cluster is not None:

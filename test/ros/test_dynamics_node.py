@@ -366,8 +366,9 @@ def test_lockstep_equals_offline_and_bad_commands_change_nothing(
             peer.statuses.clear()
             peer.answer = answer
         out = tmp_path / f'{name}.json'
+        # statuses often enough that some fall inside the (fast) run
         _run_to_end(nodes, peer, lockstep(duration_s=duration_s, command_stale_s=0.05,
-                                          summary_file=str(out)))
+                                          summary_file=str(out), diagnostics_period_s=0.02))
         summaries[name] = json.loads(out.read_text())
         odoms[name] = [raw for _, raw, _ in peer.odom]
         finals[name] = peer.last_status()
@@ -379,6 +380,8 @@ def test_lockstep_equals_offline_and_bad_commands_change_nothing(
     for name in summaries:
         s = dict(summaries[name])
         assert s.pop('wall_s') > 0
+        graph = s.pop('graph')                  # the node's own timing, not in offline runs
+        assert graph['mode'] == 'lockstep' and graph['sim_time_s'] == duration_s
         e = dict(expect)
         e.pop('wall_s')
         assert s == e, name
