@@ -61,6 +61,10 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     mode = -1
     n_modes = 0
     dt_ctrl = dt * substeps
+    # flags of type bool, not literals: the compiled model and step the Python callers use
+    # serve here too (numba compiles a function again for each literal argument value)
+    yes = bool(True)
+    no = bool(False)
     for k in range(n_steps):
         if k % substeps == 0:
             # a control period starts: the outputs at this state (in the wind in force) are
@@ -69,9 +73,9 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
                 wind_step(wparams, wstate, t, x, -x[2], y[L.Y_AIRSPEED_MPS], 0.0, wout)
                 for i in range(L.N_ENV):
                     env[i] = wout[i]
-                derivatives(x, act, env, p, aero, work[0:nx], yk, True)
+                derivatives(x, act, env, p, aero, work[0:nx], yk, yes)
             else:
-                derivatives(x, act, env, p, aero, work[0:nx], yk, True)
+                derivatives(x, act, env, p, aero, work[0:nx], yk, yes)
                 wind_step(wparams, wstate, t, x, -x[2], yk[L.Y_AIRSPEED_MPS], dt_ctrl, wout)
                 for i in range(L.N_ENV):
                     env[i] = wout[i]
@@ -86,7 +90,7 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
         hist[k, 1:1 + nx] = x
         before = n_events
         n_events = step(x, act, cmd, env, p, aero, t, dt, y, events, n_events, peaks, work,
-                        ywork, False)
+                        ywork, no)
         if n_events < 0:
             return -1 - k, before, n_modes
         hist[k, o_act:o_act + L.N_ACT] = act
@@ -100,7 +104,7 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
         if hold_after_stop_s >= 0.0 and stop_time >= 0.0 and t >= stop_time + hold_after_stop_s:
             taken = k + 1
             break
-    derivatives(x, act, env, p, aero, work[0:nx], y, True)
+    derivatives(x, act, env, p, aero, work[0:nx], y, yes)
     hist[taken, 0] = t
     hist[taken, 1:1 + nx] = x
     hist[taken, o_act:o_act + L.N_ACT] = act

@@ -88,13 +88,17 @@ class RunSettings:
     def substeps(self, dt_s: float | None = None) -> int:
         """Integration steps per control period.
 
+        With the scenario's own step the period must be a whole multiple of it; with
+        another step (``--dt-s``) the period becomes the nearest whole number of steps
+        (at least one), e.g. 0.02 s at 120 Hz -> 2 steps = 0.0167 s.
+
         Raises:
-            ValueError: the control period is not a whole multiple of the step.
+            ValueError: the scenario's control period is not a whole multiple of its step.
         """
         dt = dt_s or self.dt_s
         ratio = self.period_s(dt) / dt
-        n = int(round(ratio))
-        if n < 1 or abs(ratio - n) > 1e-6:
+        n = max(1, int(round(ratio)))
+        if abs(ratio - n) > 1e-6 and (dt_s is None or abs(dt_s - self.dt_s) < 1e-15):
             raise ValueError(f'the control period {self.period_s(dt)} s is not a whole '
                              f'multiple of the step {dt} s')
         return n

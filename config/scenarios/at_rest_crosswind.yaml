@@ -15,4 +15,4 @@ wind:
   steady: {speed_mps: 10.0, from_relative_deg: -90.0}
   shear: {model: none}
 controls: {mode: fixed}
-run: {dt_s: 0.005, duration_s: 60.0}
+run: {dt_s: 0.005, control_period_s: 0.02, duration_s: 60.0}

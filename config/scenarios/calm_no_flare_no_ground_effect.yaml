@@ -15,4 +15,4 @@ initial:
   flap_deg: 30.0
   x_m: -1250.0            # so the wheels meet the runway past the threshold
 controls: {mode: fixed}
-run: {dt_s: 0.005, duration_s: 60.0}
+run: {dt_s: 0.005, control_period_s: 0.02, duration_s: 60.0}

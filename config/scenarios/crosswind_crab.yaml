@@ -24,4 +24,4 @@ controls:
   mode: autoland
   pilot:
     crosswind: {technique: crab, decrab_height_m: 1.2, decrab_time_constant_s: 0.7}
-run: {dt_s: 0.005, duration_s: 90.0, stop_hold_s: 2.0}
+run: {dt_s: 0.005, control_period_s: 0.02, duration_s: 90.0, stop_hold_s: 2.0}

@@ -22,4 +22,4 @@ controls:
       rotation_pitch_deg: 9.0
       climb_speed_mps: 36.0
       climb_out_height_m: 3.0
-run: {dt_s: 0.005, duration_s: 50.0}
+run: {dt_s: 0.005, control_period_s: 0.02, duration_s: 50.0}

@@ -25,4 +25,4 @@ controls:
   mode: autoland
   pilot:
     crosswind: {technique: wing_low, wind_filter_s: 3.0}
-run: {dt_s: 0.005, duration_s: 90.0, stop_hold_s: 2.0}
+run: {dt_s: 0.005, control_period_s: 0.02, duration_s: 90.0, stop_hold_s: 2.0}

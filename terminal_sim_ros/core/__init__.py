@@ -1,1 +1,20 @@
-"""terminal_sim_ros.core."""
+"""terminal_sim_ros.core.
+
+``HOT_PATH``: compiler options of the compiled hot path (the model, its tables and the
+integrator).
+
+They compile without the numba runtime's reference counting (``_nrt=False``, the option
+numba's own allocation-free helpers use): these functions only read and write arrays their
+callers own and never allocate, so the counts would only cost. With counts, every compiled
+call pays an atomic increment and decrement per array argument and per array view, and a
+step makes some thirty calls of three to fourteen arrays each (measured: a fifth of the
+model's time, a third of the step's). A function compiled so cannot create arrays (numba
+refuses to compile one that does), so allocation stays with the callers
+(:class:`~terminal_sim_ros.core.simulation.Simulation`, the runner), as it should anyway.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+HOT_PATH: dict[str, Any] = {'cache': True, 'error_model': 'numpy', '_nrt': False}

@@ -25,7 +25,8 @@ import yaml
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.config import Section, load_versioned
-from terminal_sim_ros.core.tables import Table, interp_packed, pack_tables, shared_axes
+from terminal_sim_ros.core.tables import (AXMETA_WIDTH, MAX_DIMS, META_WIDTH, Table, interp_packed,
+                                          pack_tables, shared_axes)
 
 SCHEMA_VERSION = 1
 # dynamic pressure of lift and pitching moment: the total one (DAVE-ML, Stevens & Lewis),
@@ -35,7 +36,8 @@ LONGITUDINAL_PRESSURE = ('blended', 'total', 'uw')
 
 IArr = npt.NDArray[np.int64]
 FArr = npt.NDArray[np.float64]
-AeroArrays = tuple[IArr, FArr, FArr, IArr, IArr, IArr, IArr, FArr, IArr]
+# the form the compiled model reads: (floats, integers), layout in core/layout.py (AF_, AI_)
+AeroArrays = tuple[FArr, IArr]
 
 
 @dataclass(frozen=True)
@@ -111,13 +113,90 @@ class PackedAero:
     tabax: npt.NDArray[np.int64]
 
     def as_tuple(self) -> AeroArrays:
-        """The arrays in the order the compiled model takes them, with fresh scratch space
-        (each simulation owns its own, so evaluation never allocates)."""
-        n_axes = self.axmeta.shape[0]
-        fscratch = np.zeros(L.N_VARS + n_axes + 2 * L.N_COEF)
-        iscratch = np.zeros(n_axes, dtype=np.int64)
-        return (self.meta, self.bp, self.vals, self.term_coef, self.term_mult, self.axmeta,
-                self.tabax, fscratch, iscratch)
+        """The database as the two flat arrays the compiled model takes (layout in
+        :mod:`terminal_sim_ros.core.layout`, ``AF_*``, ``AI_*`` and ``TR_*``), with fresh
+        scratch space (each simulation owns its own, so evaluation never allocates).
+
+        Two arrays rather than one per block: a compiled call pays for every array it
+        passes, and the model is called several times a step.
+        """
+        return pack_aero_arrays(self.meta, self.bp, self.vals, self.tabax, self.axmeta,
+                                self.term_coef, self.term_mult)
+
+
+def pack_aero_arrays(meta: IArr, bp: FArr, vals: FArr, tabax: IArr, axmeta: IArr,
+                     term_coef: IArr, term_mult: IArr) -> AeroArrays:
+    """Pack tables (``pack_tables`` form), their distinct axes (``shared_axes``) and the
+    terms (the first ``len(term_coef)`` tables) into the two arrays of
+    :meth:`PackedAero.as_tuple`. Each term's row holds everything its interpolation needs
+    but the located indices and weights, so the compiled sum reads no other metadata."""
+    n_tables = meta.shape[0]
+    n_axes = axmeta.shape[0]
+    n_terms = term_coef.shape[0]
+    o_sums = L.AF_WEIGHTS + n_axes
+    o_values = o_sums + 2 * L.N_COEF
+    o_bp = o_values + n_terms
+    o_vals = o_bp + bp.shape[0]
+    af = np.zeros(o_vals + vals.shape[0])
+    af[o_bp:o_vals] = bp
+    af[o_vals:] = vals
+    o_meta = L.AI_INDICES + n_axes
+    o_axmeta = o_meta + META_WIDTH * n_tables
+    o_terms = o_axmeta + AXMETA_WIDTH * n_axes
+    o_order = o_terms + L.TERM_WIDTH * n_terms
+    o_by_slot = o_order + n_terms
+    ai = np.zeros(o_by_slot + 2 * n_terms, dtype=np.int64)
+    ai[L.AI_N_TERMS] = n_terms
+    ai[L.AI_N_AXES] = n_axes
+    ai[L.AI_META] = o_meta
+    ai[L.AI_AXMETA] = o_axmeta
+    ai[L.AI_TERMS] = o_terms
+    ai[L.AI_ORDER] = o_order
+    ai[L.AI_BY_SLOT] = o_by_slot
+    ai[L.AI_SUMS] = o_sums
+    ai[L.AI_TERM_VALUES] = o_values
+    # table metadata and distinct axes with their offsets into af
+    meta = meta.copy()
+    for t in range(n_tables):
+        for k in range(int(meta[t, 0])):
+            meta[t, 1 + MAX_DIMS + k] += o_bp
+        meta[t, 1 + 3 * MAX_DIMS] += o_vals
+    axmeta = axmeta.copy()
+    axmeta[:, 1] += o_bp
+    ai[o_meta:o_axmeta] = meta.ravel()
+    ai[o_axmeta:o_terms] = axmeta.ravel()
+    for t in range(n_terms):
+        r = o_terms + L.TERM_WIDTH * t
+        nd = int(meta[t, 0])
+        ai[r + L.TR_N_DIMS] = nd
+        ai[r + L.TR_VALUES] = meta[t, 1 + 3 * MAX_DIMS]
+        for k in range(MAX_DIMS):
+            a = int(tabax[t, k]) if k < nd else 0
+            n = int(axmeta[a, 2]) if k < nd else 1
+            ai[r + L.TR_AXES + k] = a
+            ai[r + L.TR_LENGTHS + k] = n
+            ai[r + L.TR_STEPS + k] = 1 if n > 1 else 0
+        if term_mult[t] == L.V_ALPHADOT_HAT:
+            ai[r + L.TR_SLOT] = L.N_COEF + term_coef[t]
+            ai[r + L.TR_MULTIPLIER] = -1
+        else:
+            ai[r + L.TR_SLOT] = term_coef[t]
+            ai[r + L.TR_MULTIPLIER] = term_mult[t]
+    dims = [int(meta[t, 0]) for t in range(n_terms)]
+    order = sorted(range(n_terms), key=lambda t: dims[t])
+    ai[o_order:o_by_slot] = order
+    for d in range(MAX_DIMS + 1):
+        ai[L.AI_N_BY_DIMS + d] = dims.count(d)
+    k = o_by_slot
+    for slot in range(2 * L.N_COEF):
+        for t in range(n_terms):
+            r = o_terms + L.TERM_WIDTH * t
+            if ai[r + L.TR_SLOT] == slot:
+                ai[k] = t
+                ai[k + 1] = ai[r + L.TR_MULTIPLIER]
+                k += 2
+                ai[L.AI_N_BY_SLOT + slot] += 1
+    return af, ai
 
 
 def pack_aero(db: AeroDatabase, extra_tables: tuple[Table, ...] = ()) -> PackedAero:

@@ -29,6 +29,7 @@ import numpy as np
 import numpy.typing as npt
 from numba import njit
 
+from terminal_sim_ros.core import HOT_PATH
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import AeroArrays
 from terminal_sim_ros.core.model import derivatives, friction_caps
@@ -40,7 +41,7 @@ N_PEAK_LEG = 4     # per leg: max vertical force, max |lateral|, max |longitudin
 N_PEAK_POINT = 1   # per point: min clearance
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def advance_actuators(act: Arr, cmd: Arr, p: Arr, dt: float) -> None:
     """Move each actuator toward its (limited) command: exact first-order lag, rate-limited."""
     for k in range(L.N_ACT):
@@ -70,7 +71,7 @@ def advance_actuators(act: Arr, cmd: Arr, p: Arr, dt: float) -> None:
         act[k] += delta
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def event_values(x: Arr, p: Arr, out: Arr) -> float:
     """Event functions into ``out``; returns the largest downward speed of a contact point.
 
@@ -132,7 +133,7 @@ def event_values(x: Arr, p: Arr, out: Arr) -> float:
     return vz
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def _post_step(x: Arr, p: Arr) -> None:
     """Keep the strokes inside the end stops."""
     n_legs = int(p[L.P_N_LEGS])
@@ -145,7 +146,7 @@ def _post_step(x: Arr, p: Arr) -> None:
             x[xi] = stroke
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def _project_friction(x: Arr, act: Arr, p: Arr) -> None:
     """Slide each bristle back within its limits: the longitudinal one to the rolling or
     brake friction, both together within the friction circle of mu_peak."""
@@ -166,27 +167,33 @@ def _project_friction(x: Arr, act: Arr, p: Arr) -> None:
             x[xi + 2] *= sc
 
 
-@njit(cache=True, error_model='numpy')
-def _rk4(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, h: float, xo: Arr, k1: Arr, k2: Arr, k3: Arr, k4: Arr,
-         xt: Arr, y: Arr, want_out: bool) -> None:
+@njit(**HOT_PATH)
+def _rk4(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, h: float, xo: Arr, k1: Arr,
+         k2: Arr, k3: Arr, k4: Arr, xt: Arr, y: Arr, want_out: bool, have_k1: bool) -> None:
+    """One RK4 step of length ``h`` from ``x`` into ``xo``; ``have_k1``: ``k1`` already
+    holds the derivative at ``x`` (a bisection retries lengths from the same state)."""
     n = x.shape[0]
-    derivatives(x, act, env, p, aero, k1, y, want_out)
+    # bool(...): a flag of type bool, not a literal, so that one compiled model serves every
+    # call (numba compiles a function again for each literal argument value)
+    no_out = bool(False)
+    if not have_k1:
+        derivatives(x, act, env, p, aero, k1, y, want_out)
     for i in range(n):
         xt[i] = x[i] + 0.5 * h * k1[i]
-    derivatives(xt, act, env, p, aero, k2, y, False)
+    derivatives(xt, act, env, p, aero, k2, y, no_out)
     for i in range(n):
         xt[i] = x[i] + 0.5 * h * k2[i]
-    derivatives(xt, act, env, p, aero, k3, y, False)
+    derivatives(xt, act, env, p, aero, k3, y, no_out)
     for i in range(n):
         xt[i] = x[i] + h * k3[i]
-    derivatives(xt, act, env, p, aero, k4, y, False)
+    derivatives(xt, act, env, p, aero, k4, y, no_out)
     for i in range(n):
         xo[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     _project_friction(xo, act, p)
     _post_step(xo, p)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def _update_peaks(y: Arr, p: Arr, peaks: Arr) -> None:
     n_legs = int(p[L.P_N_LEGS])
     n_points = int(p[L.P_N_POINTS])
@@ -208,7 +215,7 @@ def _update_peaks(y: Arr, p: Arr, peaks: Arr) -> None:
             peaks[base + j] = y[yo + L.YP_CLEARANCE_M]
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def _changed(e0: Arr, e1: Arr, n: int) -> bool:
     for k in range(n):
         if k == n - 1:
@@ -219,7 +226,7 @@ def _changed(e0: Arr, e1: Arr, n: int) -> bool:
     return False
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: float, dt: float,
          y: Arr, events: Arr, n_events: int, peaks: Arr, work: Arr, ywork: Arr,
          out_at_end: bool) -> int:
@@ -245,6 +252,8 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
     e0 = work[8 * n:8 * n + n_ev]
     e1 = work[8 * n + n_ev:8 * n + 2 * n_ev]
     max_events = events.shape[0]
+    yes = bool(True)         # flags of type bool, not literals (see _rk4)
+    no = bool(False)
 
     advance_actuators(act, cmd, p, dt)
     vz = event_values(x, p, e0)
@@ -291,7 +300,7 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
             yk = y if first else ywork
             first = False
             _rk4(x, act, env, p, aero, remaining, x1, k1, k2, k3, k4, xt,
-                 yk, True)
+                 yk, yes, no)
             _update_peaks(yk, p, peaks)
             event_values(x1, p, e1)
             if not _changed(e0, e1, n_ev):
@@ -309,8 +318,9 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
                 xb[i] = x1[i]
             for _b in range(12):
                 mid = 0.5 * (lo + hi)
+                # k1, the derivative at x, is that of the step just tried
                 _rk4(x, act, env, p, aero, mid, x1, k1, k2, k3, k4, xt,
-                     y, False)
+                     y, no, yes)
                 event_values(x1, p, e1)
                 if _changed(e0, e1, n_ev):
                     hi = mid
@@ -353,7 +363,7 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
         if remaining > 1e-12:
             # too many events in one sub-step: finish it plainly
             _rk4(x, act, env, p, aero, remaining, x1, k1, k2, k3, k4, xt,
-                 y, False)
+                 y, no, no)
             for i in range(n):
                 x[i] = x1[i]
             event_values(x, p, e0)
@@ -361,6 +371,6 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
         if x[k] != x[k]:
             return -1
     if out_at_end:
-        derivatives(x, act, env, p, aero, k1, y, True)
+        derivatives(x, act, env, p, aero, k1, y, yes)
         _update_peaks(y, p, peaks)
     return n_events

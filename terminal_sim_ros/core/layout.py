@@ -71,6 +71,44 @@ C_YAW = 5
 N_COEF = 6
 COEFFICIENT_NAMES = ('CL', 'CD', 'CY', 'Cl', 'Cm', 'Cn')
 
+# --- the packed aero database (PackedAero.as_tuple in core/aero.py): two flat arrays -------
+# floats AF: the variable vector (AF_VARS, N_VARS entries, indexed by the V_* ids), the axis
+# weights (AF_WEIGHTS, one per distinct axis), then at offsets the header of AI gives: the
+# 2 N_COEF coefficient sums, one value per term, every breakpoint and table value (the
+# offsets in AI point into AF itself).
+# integers AI: this header, the located axis indices (AI_INDICES, one per distinct axis),
+# then the table metadata rows (tables.META_WIDTH each, for the propeller table), the
+# distinct axes (tables.AXMETA_WIDTH each), a row per aero term (TR_*), the terms ordered
+# by their number of axes (ai[AI_N_BY_DIMS + d] terms with d axes, d = 0..4), and per sum
+# (the 2 N_COEF slots) its terms in the order of the database as pairs (term, multiplier
+# variable id or -1), ai[AI_N_BY_SLOT + slot] of them.
+AF_VARS = 0
+AF_WEIGHTS = N_VARS
+AI_N_TERMS = 0
+AI_N_AXES = 1
+AI_META = 2              # offsets into AI of its blocks
+AI_AXMETA = 3
+AI_TERMS = 4
+AI_ORDER = 5
+AI_BY_SLOT = 6
+AI_SUMS = 7              # offsets into AF of its blocks
+AI_TERM_VALUES = 8
+AI_N_BY_DIMS = 9         # 9..13
+AI_N_BY_SLOT = 14        # 14..25
+AI_INDICES = 32
+# a term row: number of axes, offset of its values in AF, distinct-axis id, length and
+# 0/1 step (1 if the axis has more than one breakpoint) of each axis, the slot of its sum
+# (coefficient id, plus N_COEF for an alpha-dot term) and the variable id of its multiplier
+# (-1 for an alpha-dot term, summed per unit alpha-dot-hat)
+TR_N_DIMS = 0
+TR_VALUES = 1
+TR_AXES = 2              # 2..5
+TR_LENGTHS = 6           # 6..9
+TR_STEPS = 10            # 10..13
+TR_SLOT = 14
+TR_MULTIPLIER = 15
+TERM_WIDTH = 16
+
 # --- parameters P (scalars) ------------------------------------------------------------------
 P_MASS_KG = 0
 P_IXX = 1

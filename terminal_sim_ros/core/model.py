@@ -33,13 +33,18 @@ import numpy as np
 import numpy.typing as npt
 from numba import njit
 
+from terminal_sim_ros.core import HOT_PATH
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.atmosphere import isa
-from terminal_sim_ros.core.aero import AeroArrays
-from terminal_sim_ros.core.tables import interp_packed, locate_axes
+from terminal_sim_ros.core.aero import AeroArrays, pack_aero_arrays
+from terminal_sim_ros.core.tables import META_WIDTH, interp_row, locate_axes_flat
 
 Arr = npt.NDArray[np.float64]
 IArr = npt.NDArray[np.int64]
+# a[U(i)]: the index as unsigned, so numba emits no negative-index wraparound for it (every
+# index so written is non-negative by construction); in the term sums, whose indices all
+# come from the packed database, the wraparound code was a fifth of the model's time
+U = np.uint64
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -58,8 +63,8 @@ def _gas_force(p: Arr, o: int, s: float) -> tuple[float, float]:
     return f, f * n / (length - s)
 
 
-@njit(cache=True, error_model='numpy')
-def _strut_rate(p: Arr, o: int, s: float, c_axis: float, tire_defl: float,
+@njit(**HOT_PATH)
+def _strut_rate(p: Arr, o: int, s: float, gas: float, c_axis: float, tire_defl: float,
                 pen_rate: float) -> tuple[float, float]:
     """Stroke rate of the massless-wheel strut and the resulting tire normal force.
 
@@ -67,9 +72,9 @@ def _strut_rate(p: Arr, o: int, s: float, c_axis: float, tire_defl: float,
     ``F_gas(s) + K_h sdot|sdot| + c_l sdot + F_f sdot/sqrt(sdot^2 + eps^2) = c_axis F_tire``
     with ``F_tire = max(0, F_k(defl) + c_t (pen_rate - c_axis sdot))`` (zero when the tire
     is off the ground). The left side increases and the right side decreases with sdot, so
-    the root is unique; it is found by safeguarded Newton iteration.
+    the root is unique; it is found by safeguarded Newton iteration. ``gas`` is the gas
+    force at ``s`` (:func:`_gas_force`; the caller reports it too).
     """
-    gas, _ = _gas_force(p, o, s)
     kt = p[o + L.LP_TIRE_K]
     ct = p[o + L.LP_TIRE_C]
     if tire_defl > 0.0:
@@ -148,85 +153,158 @@ def friction_caps(p: Arr, o: int, act: Arr) -> tuple[float, float]:
     return mu_roll + brake * (p[o + L.LP_MU_BRAKE] - mu_roll), p[o + L.LP_MU_PEAK]
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
+def _term_sums(af: Arr, ai: IArr) -> None:
+    """Sum the terms of every coefficient of the packed database (layout ``AF_``, ``AI_``,
+    ``TR_`` in :mod:`terminal_sim_ros.core.layout`) from its located axes.
+
+    The sums of the coefficients without the alpha-dot terms go to ``af[ai[AI_SUMS]:][0:6]``,
+    those of the alpha-dot terms per unit alpha-dot-hat to ``[6:12]``. Each term's value is
+    interpolated first, the terms taken by their number of axes (so each loop has one shape
+    and makes no calls), then each sum is accumulated in a register, its terms in the order
+    of the database. The same multilinear interpolation as
+    :func:`terminal_sim_ros.core.tables.interp_packed` (tested against it).
+    """
+    o_rows = ai[L.AI_TERMS]
+    o_tv = ai[L.AI_TERM_VALUES]
+    j = ai[L.AI_ORDER]
+    for _ in range(ai[L.AI_N_BY_DIMS]):
+        t = ai[U(j)]
+        j += 1
+        af[U(o_tv + t)] = af[ai[U(o_rows + L.TERM_WIDTH * t + L.TR_VALUES)]]
+    for _ in range(ai[L.AI_N_BY_DIMS + 1]):
+        t = ai[U(j)]
+        j += 1
+        r = o_rows + L.TERM_WIDTH * t
+        voff = ai[U(r + L.TR_VALUES)]
+        a0 = ai[U(r + L.TR_AXES)]
+        d0 = ai[U(r + L.TR_STEPS)]
+        i0 = ai[U(L.AI_INDICES + a0)]
+        w0 = af[U(L.AF_WEIGHTS + a0)]
+        af[U(o_tv + t)] = af[U(voff + i0)] * (1.0 - w0) + af[U(voff + i0 + d0)] * w0
+    for _ in range(ai[L.AI_N_BY_DIMS + 2]):
+        t = ai[U(j)]
+        j += 1
+        r = o_rows + L.TERM_WIDTH * t
+        voff = ai[U(r + L.TR_VALUES)]
+        a0 = ai[U(r + L.TR_AXES)]
+        a1 = ai[U(r + L.TR_AXES + 1)]
+        n1 = ai[U(r + L.TR_LENGTHS + 1)]
+        d0 = ai[U(r + L.TR_STEPS)]
+        d1 = ai[U(r + L.TR_STEPS + 1)]
+        i0 = ai[U(L.AI_INDICES + a0)]
+        i1 = ai[U(L.AI_INDICES + a1)]
+        w0 = af[U(L.AF_WEIGHTS + a0)]
+        w1 = af[U(L.AF_WEIGHTS + a1)]
+        o = voff + i0 * n1 + i1
+        s0 = n1 * d0
+        af[U(o_tv + t)] = ((af[U(o)] * (1.0 - w1) + af[U(o + d1)] * w1) * (1.0 - w0)
+                           + (af[U(o + s0)] * (1.0 - w1) + af[U(o + s0 + d1)] * w1) * w0)
+    for _ in range(ai[L.AI_N_BY_DIMS + 3]):
+        t = ai[U(j)]
+        j += 1
+        r = o_rows + L.TERM_WIDTH * t
+        voff = ai[U(r + L.TR_VALUES)]
+        a0 = ai[U(r + L.TR_AXES)]
+        a1 = ai[U(r + L.TR_AXES + 1)]
+        a2 = ai[U(r + L.TR_AXES + 2)]
+        n1 = ai[U(r + L.TR_LENGTHS + 1)]
+        n2 = ai[U(r + L.TR_LENGTHS + 2)]
+        d0 = ai[U(r + L.TR_STEPS)]
+        d1 = ai[U(r + L.TR_STEPS + 1)]
+        d2 = ai[U(r + L.TR_STEPS + 2)]
+        i0 = ai[U(L.AI_INDICES + a0)]
+        i1 = ai[U(L.AI_INDICES + a1)]
+        i2 = ai[U(L.AI_INDICES + a2)]
+        w0 = af[U(L.AF_WEIGHTS + a0)]
+        w1 = af[U(L.AF_WEIGHTS + a1)]
+        w2 = af[U(L.AF_WEIGHTS + a2)]
+        s1 = n2 * d1
+        s0 = n1 * n2 * d0
+        o = voff + (i0 * n1 + i1) * n2 + i2
+        c00 = af[U(o)] * (1.0 - w2) + af[U(o + d2)] * w2
+        c01 = af[U(o + s1)] * (1.0 - w2) + af[U(o + s1 + d2)] * w2
+        c10 = af[U(o + s0)] * (1.0 - w2) + af[U(o + s0 + d2)] * w2
+        c11 = af[U(o + s0 + s1)] * (1.0 - w2) + af[U(o + s0 + s1 + d2)] * w2
+        af[U(o_tv + t)] = ((c00 * (1.0 - w1) + c01 * w1) * (1.0 - w0)
+                           + (c10 * (1.0 - w1) + c11 * w1) * w0)
+    for _ in range(ai[L.AI_N_BY_DIMS + 4]):
+        t = ai[U(j)]
+        j += 1
+        r = o_rows + L.TERM_WIDTH * t
+        voff = ai[U(r + L.TR_VALUES)]
+        a0 = ai[U(r + L.TR_AXES)]
+        a1 = ai[U(r + L.TR_AXES + 1)]
+        a2 = ai[U(r + L.TR_AXES + 2)]
+        a3 = ai[U(r + L.TR_AXES + 3)]
+        n1 = ai[U(r + L.TR_LENGTHS + 1)]
+        n2 = ai[U(r + L.TR_LENGTHS + 2)]
+        n3 = ai[U(r + L.TR_LENGTHS + 3)]
+        d0 = ai[U(r + L.TR_STEPS)]
+        d1 = ai[U(r + L.TR_STEPS + 1)]
+        d2 = ai[U(r + L.TR_STEPS + 2)]
+        d3 = ai[U(r + L.TR_STEPS + 3)]
+        i0 = ai[U(L.AI_INDICES + a0)]
+        i1 = ai[U(L.AI_INDICES + a1)]
+        i2 = ai[U(L.AI_INDICES + a2)]
+        i3 = ai[U(L.AI_INDICES + a3)]
+        w0 = af[U(L.AF_WEIGHTS + a0)]
+        w1 = af[U(L.AF_WEIGHTS + a1)]
+        w2 = af[U(L.AF_WEIGHTS + a2)]
+        w3 = af[U(L.AF_WEIGHTS + a3)]
+        value = 0.0
+        for c in range(16):
+            b0 = c & 1
+            b1 = (c >> 1) & 1
+            b2 = (c >> 2) & 1
+            b3 = (c >> 3) & 1
+            if (b0 > d0) or (b1 > d1) or (b2 > d2) or (b3 > d3):
+                continue
+            off = voff + (((i0 + b0) * n1 + i1 + b1) * n2 + i2 + b2) * n3 + i3 + b3
+            weight = ((w0 if b0 else 1.0 - w0) * (w1 if b1 else 1.0 - w1)
+                      * (w2 if b2 else 1.0 - w2) * (w3 if b3 else 1.0 - w3))
+            value += weight * af[U(off)]
+        af[U(o_tv + t)] = value
+    o_out = ai[L.AI_SUMS]
+    k = ai[L.AI_BY_SLOT]
+    for slot in range(2 * L.N_COEF):
+        acc = 0.0
+        for _ in range(ai[L.AI_N_BY_SLOT + slot]):
+            t = ai[U(k)]
+            mi = ai[U(k + 1)]
+            k += 2
+            if mi < 0:
+                acc += af[U(o_tv + t)]
+            else:
+                acc += af[U(o_tv + t)] * af[U(mi)]
+        af[U(o_out + slot)] = acc
+
+
+@njit(**HOT_PATH)
+def _term_sums_call(af: Arr, ai: IArr) -> None:
+    _term_sums(af, ai)
+
+
 def _aero_sums(meta: IArr, tabax: IArr, axmeta: IArr, vals: Arr, term_coef: IArr,
                term_mult: IArr, n_terms: int, iscr: IArr, fscr: Arr, w_off: int,
                out: Arr) -> None:
-    """Sum the terms of every coefficient from pre-located axes (one call per evaluation;
-    the interpolation is written out here so the loop makes no calls).
-
-    ``out[0:6]`` receives the coefficients without the alpha-dot terms, ``out[6:12]`` the
-    alpha-dot terms per unit alpha-dot-hat. The same multilinear interpolation as
-    :func:`terminal_sim_ros.core.tables.interp_packed` (tested against it).
-    """
-    for k in range(2 * L.N_COEF):
-        out[k] = 0.0
-    for t in range(n_terms):
-        nd = meta[t, 0]
-        voff = meta[t, 13]
-        value = vals[voff]
-        if nd >= 1:
-            a0 = tabax[t, 0]
-            i0 = iscr[a0]
-            w0 = fscr[w_off + a0]
-            n0 = axmeta[a0, 2]
-            d0 = 1 if n0 > 1 else 0
-            if nd == 1:
-                value = vals[voff + i0] * (1.0 - w0) + vals[voff + i0 + d0] * w0
-            else:
-                a1 = tabax[t, 1]
-                i1 = iscr[a1]
-                w1 = fscr[w_off + a1]
-                n1 = axmeta[a1, 2]
-                d1 = 1 if n1 > 1 else 0
-                if nd == 2:
-                    o = voff + i0 * n1 + i1
-                    s0 = n1 * d0
-                    value = ((vals[o] * (1.0 - w1) + vals[o + d1] * w1) * (1.0 - w0)
-                             + (vals[o + s0] * (1.0 - w1) + vals[o + s0 + d1] * w1) * w0)
-                else:
-                    a2 = tabax[t, 2]
-                    i2 = iscr[a2]
-                    w2 = fscr[w_off + a2]
-                    n2 = axmeta[a2, 2]
-                    d2 = 1 if n2 > 1 else 0
-                    if nd == 3:
-                        s1 = n2 * d1
-                        s0 = n1 * n2 * d0
-                        o = voff + (i0 * n1 + i1) * n2 + i2
-                        c00 = vals[o] * (1.0 - w2) + vals[o + d2] * w2
-                        c01 = vals[o + s1] * (1.0 - w2) + vals[o + s1 + d2] * w2
-                        c10 = vals[o + s0] * (1.0 - w2) + vals[o + s0 + d2] * w2
-                        c11 = vals[o + s0 + s1] * (1.0 - w2) + vals[o + s0 + s1 + d2] * w2
-                        value = ((c00 * (1.0 - w1) + c01 * w1) * (1.0 - w0)
-                                 + (c10 * (1.0 - w1) + c11 * w1) * w0)
-                    else:
-                        a3 = tabax[t, 3]
-                        i3 = iscr[a3]
-                        w3 = fscr[w_off + a3]
-                        n3 = axmeta[a3, 2]
-                        d3 = 1 if n3 > 1 else 0
-                        value = 0.0
-                        for c in range(16):
-                            b0 = c & 1
-                            b1 = (c >> 1) & 1
-                            b2 = (c >> 2) & 1
-                            b3 = (c >> 3) & 1
-                            if (b0 > d0) or (b1 > d1) or (b2 > d2) or (b3 > d3):
-                                continue
-                            off = voff + (((i0 + b0) * n1 + i1 + b1) * n2 + i2 + b2) * n3 \
-                                + i3 + b3
-                            weight = ((w0 if b0 else 1.0 - w0) * (w1 if b1 else 1.0 - w1)
-                                      * (w2 if b2 else 1.0 - w2) * (w3 if b3 else 1.0 - w3))
-                            value += weight * vals[off]
-        mi = term_mult[t]
-        if mi == L.V_ALPHADOT_HAT:
-            out[L.N_COEF + term_coef[t]] += value
-        else:
-            out[term_coef[t]] += value * fscr[mi]
+    """The model's term sums (:func:`_term_sums`) on unpacked arrays (``pack_tables`` and
+    ``shared_axes`` form, the first ``n_terms`` tables the terms): variables at
+    ``fscr[0:N_VARS]``, axis weights at ``fscr[w_off:]``, located indices in ``iscr``;
+    ``out[0:6]`` the coefficients without the alpha-dot terms, ``out[6:12]`` the alpha-dot
+    terms per unit alpha-dot-hat. For tests and tools; packs on every call."""
+    n_axes = axmeta.shape[0]
+    af, ai = pack_aero_arrays(meta, np.zeros(0), vals, tabax, axmeta, term_coef[:n_terms],
+                              term_mult[:n_terms])
+    af[L.AF_VARS:L.AF_VARS + L.N_VARS] = fscr[0:L.N_VARS]
+    af[L.AF_WEIGHTS:L.AF_WEIGHTS + n_axes] = fscr[w_off:w_off + n_axes]
+    ai[L.AI_INDICES:L.AI_INDICES + n_axes] = iscr[0:n_axes]
+    _term_sums_call(af, ai)
+    o = int(ai[L.AI_SUMS])
+    out[0:2 * L.N_COEF] = af[o:o + 2 * L.N_COEF]
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**HOT_PATH)
 def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr, y: Arr,
                 want_out: bool) -> None:
     """Time derivative of the state ``x`` into ``xdot``; outputs into ``y`` if asked.
@@ -236,12 +314,13 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         act: actuator positions (held over the step).
         env: wind and gust rates (held over the step).
         p: parameter vector.
-        aero: the packed aero database and extra tables (:meth:`PackedAero.as_tuple`).
+        aero: the packed aero database and extra tables with their scratch space
+            (:meth:`PackedAero.as_tuple`).
         xdot: output, the derivative.
         y: output vector (written only when ``want_out``).
         want_out: whether to fill ``y``.
     """
-    meta, bp, vals, term_coef, term_mult, axmeta, tabax, fscr, iscr = aero
+    af, ai = aero
     n_legs = int(p[L.P_N_LEGS])
     n_points = int(p[L.P_N_POINTS])
     mass = p[L.P_MASS_KG]
@@ -339,38 +418,37 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     else:
         hb = p[L.P_HB_FREE]
 
-    # aero variables at the head of the scratch array, then the axis weights
-    fscr[L.V_ALPHA_RAD] = alpha
-    fscr[L.V_BETA_RAD] = beta
-    fscr[L.V_MACH] = vt / a_sound
-    fscr[L.V_FLAP_RAD] = act[L.A_FLAP_RAD]
-    fscr[L.V_HB] = hb
-    fscr[L.V_ELEVATOR_RAD] = act[L.A_ELEVATOR_RAD]
-    fscr[L.V_AILERON_RAD] = act[L.A_AILERON_RAD]
-    fscr[L.V_RUDDER_RAD] = act[L.A_RUDDER_RAD]
-    fscr[L.V_PHAT] = pa * span / (2.0 * veff)
-    fscr[L.V_QHAT] = qa * chord / (2.0 * veff)
-    fscr[L.V_RHAT] = ra * span / (2.0 * veff)
-    fscr[L.V_ALPHADOT_HAT] = 0.0
-    fscr[L.V_ONE] = 1.0
-    fscr[L.V_ADVANCE_RATIO] = 0.0
-    w_off = L.N_VARS
-    locate_axes(axmeta, bp, fscr, iscr, fscr, w_off)
-    sums = fscr[L.N_VARS + axmeta.shape[0]:]
-    _aero_sums(meta, tabax, axmeta, vals, term_coef, term_mult, int(p[L.P_N_TERMS]), iscr,
-               fscr, w_off, sums)
-    c_lift = sums[L.C_LIFT]
-    c_drag = sums[L.C_DRAG]
-    c_side = sums[L.C_SIDE]
-    c_roll = sums[L.C_ROLL]
-    c_pitch = sums[L.C_PITCH]
-    c_yaw = sums[L.C_YAW]
-    ad_lift = sums[L.N_COEF + L.C_LIFT]
-    ad_drag = sums[L.N_COEF + L.C_DRAG]
-    ad_side = sums[L.N_COEF + L.C_SIDE]
-    ad_roll = sums[L.N_COEF + L.C_ROLL]
-    ad_pitch = sums[L.N_COEF + L.C_PITCH]
-    ad_yaw = sums[L.N_COEF + L.C_YAW]
+    # aero variables at the head of the float array, then the axis weights and the sums
+    af[L.V_ALPHA_RAD] = alpha
+    af[L.V_BETA_RAD] = beta
+    af[L.V_MACH] = vt / a_sound
+    af[L.V_FLAP_RAD] = act[L.A_FLAP_RAD]
+    af[L.V_HB] = hb
+    af[L.V_ELEVATOR_RAD] = act[L.A_ELEVATOR_RAD]
+    af[L.V_AILERON_RAD] = act[L.A_AILERON_RAD]
+    af[L.V_RUDDER_RAD] = act[L.A_RUDDER_RAD]
+    af[L.V_PHAT] = pa * span / (2.0 * veff)
+    af[L.V_QHAT] = qa * chord / (2.0 * veff)
+    af[L.V_RHAT] = ra * span / (2.0 * veff)
+    af[L.V_ALPHADOT_HAT] = 0.0
+    af[L.V_ONE] = 1.0
+    af[L.V_ADVANCE_RATIO] = 0.0
+    o_sums = ai[L.AI_SUMS]
+    locate_axes_flat(ai, ai[L.AI_AXMETA], ai[L.AI_N_AXES], af, af, ai, L.AI_INDICES, af,
+                     L.AF_WEIGHTS)
+    _term_sums(af, ai)
+    c_lift = af[o_sums + L.C_LIFT]
+    c_drag = af[o_sums + L.C_DRAG]
+    c_side = af[o_sums + L.C_SIDE]
+    c_roll = af[o_sums + L.C_ROLL]
+    c_pitch = af[o_sums + L.C_PITCH]
+    c_yaw = af[o_sums + L.C_YAW]
+    ad_lift = af[o_sums + L.N_COEF + L.C_LIFT]
+    ad_drag = af[o_sums + L.N_COEF + L.C_DRAG]
+    ad_side = af[o_sums + L.N_COEF + L.C_SIDE]
+    ad_roll = af[o_sums + L.N_COEF + L.C_ROLL]
+    ad_pitch = af[o_sums + L.N_COEF + L.C_PITCH]
+    ad_yaw = af[o_sums + L.N_COEF + L.C_YAW]
 
     # ---- thrust -------------------------------------------------------------------------
     thrust = 0.0
@@ -387,8 +465,8 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             + wa * p[L.P_THRUST_AXIS + 2]
         if v_axial < 0.0:
             v_axial = 0.0
-        fscr[L.V_ADVANCE_RATIO] = v_axial / nd
-        thrust = power * interp_packed(meta, bp, vals, prop_t, fscr) / nd
+        af[L.V_ADVANCE_RATIO] = v_axial / nd
+        thrust = power * interp_row(ai, ai[L.AI_META] + META_WIDTH * prop_t, af, af, af) / nd
         if thrust > p[L.P_STATIC_THRUST_N]:
             thrust = p[L.P_STATIC_THRUST_N]
     tx = thrust * p[L.P_THRUST_AXIS]
@@ -448,14 +526,16 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         hy = 0.0
         lx = 0.0
         ly = 1.0
-        if not in_contact and s <= 0.0:
+        solve = in_contact or not s <= 0.0
+        gas = _gas_force(p, o, s)[0] if solve or want_out else 0.0
+        if not solve:
             # airborne with the strut on its extension stop: nothing to solve
             sdot = 0.0
             f_n = 0.0
             zxd = -zx / 0.02
             zyd = -zy / 0.02
         else:
-            sdot, f_n = _strut_rate(p, o, s, c_axis, tire_defl, pen_rate)
+            sdot, f_n = _strut_rate(p, o, s, gas, c_axis, tire_defl, pen_rate)
             # contact-point velocity (tire point) in runway axes
             wcx, wcy, wcz = _cross(pr, qr, rr, rcx, rcy, rcz)
             wcx += sdot * ex
@@ -465,7 +545,12 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             vcy = vny + m01 * wcx + m11 * wcy + m21 * wcz
             # wheel heading on the ground
             steer = act[L.A_STEER_RAD] if p[o + L.LP_STEERABLE] > 0.5 else 0.0
-            cst, sst = math.cos(steer), math.sin(steer)
+            if steer == 0.0:
+                # cos and sin of (signed) zero, exactly
+                cst = 1.0
+                sst = steer
+            else:
+                cst, sst = math.cos(steer), math.sin(steer)
             hx = m00 * cst + m10 * sst
             hy = m01 * cst + m11 * sst
             hn = math.sqrt(hx * hx + hy * hy)
@@ -522,7 +607,6 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         mgz += bmz
         if want_out:
             yo = L.Y_LEG0 + L.NY_LEG * i
-            gas, _ = _gas_force(p, o, s)
             y[yo + L.YL_STROKE_M] = s
             y[yo + L.YL_STROKE_RATE_MPS] = sdot
             y[yo + L.YL_STRUT_FORCE_N] = f_n * c_axis if in_contact else gas

@@ -21,7 +21,11 @@ import numpy.typing as npt
 from numba import njit
 
 MAX_DIMS = 4
+# a[U(i)]: the index as unsigned, so numba emits no negative-index wraparound for it (every
+# index so written is non-negative by construction)
+U = np.uint64
 META_WIDTH = 2 + 3 * MAX_DIMS   # ndim, var ids, bp offsets, lengths, value offset
+AXMETA_WIDTH = 3                # distinct axis: variable id, breakpoint offset, length
 
 
 @dataclass(frozen=True)
@@ -93,31 +97,32 @@ def pack_tables(tables: Sequence[Table], var_ids: Sequence[Sequence[int]]) -> Pa
 @njit(cache=True, error_model='numpy', inline='always')
 def _locate(bp: npt.NDArray[np.float64], off: int, n: int, x: float) -> tuple[int, float]:
     """Index of the lower breakpoint and the weight of the upper one, clamped."""
-    if n == 1 or x <= bp[off]:
+    if n == 1 or x <= bp[U(off)]:
         return 0, 0.0
-    if x >= bp[off + n - 1]:
+    if x >= bp[U(off + n - 1)]:
         return n - 2, 1.0
     lo = 0
     hi = n - 1
     while hi - lo > 1:
         mid = (lo + hi) >> 1
-        if bp[off + mid] <= x:
+        if bp[U(off + mid)] <= x:
             lo = mid
         else:
             hi = mid
-    x0 = bp[off + lo]
-    return lo, (x - x0) / (bp[off + lo + 1] - x0)
+    x0 = bp[U(off + lo)]
+    return lo, (x - x0) / (bp[U(off + lo + 1)] - x0)
 
 
-@njit(cache=True, error_model='numpy')
-def interp_packed(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64],
-                  vals: npt.NDArray[np.float64], t: int,
-                  x: npt.NDArray[np.float64]) -> float:
-    """Multilinear interpolation of packed table ``t`` at the variables ``x``."""
-    nd = meta[t, 0]
-    voff = meta[t, 1 + 3 * MAX_DIMS]
+@njit(cache=True, error_model='numpy', inline='always')
+def interp_row(meta: npt.NDArray[np.int64], row: int, bp: npt.NDArray[np.float64],
+               vals: npt.NDArray[np.float64], x: npt.NDArray[np.float64]) -> float:
+    """Multilinear interpolation of the table whose ``META_WIDTH`` metadata entries start at
+    ``meta[row]`` of a flat metadata array (the body of :func:`interp_packed`, shared with
+    the model's packed database, :meth:`terminal_sim_ros.core.aero.PackedAero.as_tuple`)."""
+    nd = meta[U(row)]
+    voff = meta[U(row + 1 + 3 * MAX_DIMS)]
     if nd == 0:
-        return vals[voff]
+        return vals[U(voff)]
     idx0 = 0
     idx1 = 0
     idx2 = 0
@@ -129,16 +134,17 @@ def interp_packed(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64],
     n1 = 1
     n2 = 1
     n3 = 1
-    idx0, w0 = _locate(bp, meta[t, 1 + MAX_DIMS], meta[t, 1 + 2 * MAX_DIMS], x[meta[t, 1]])
+    idx0, w0 = _locate(bp, meta[U(row + 1 + MAX_DIMS)], meta[U(row + 1 + 2 * MAX_DIMS)],
+                       x[meta[U(row + 1)]])
     if nd > 1:
-        n1 = meta[t, 2 + 2 * MAX_DIMS]
-        idx1, w1 = _locate(bp, meta[t, 2 + MAX_DIMS], n1, x[meta[t, 2]])
+        n1 = meta[U(row + 2 + 2 * MAX_DIMS)]
+        idx1, w1 = _locate(bp, meta[U(row + 2 + MAX_DIMS)], n1, x[meta[U(row + 2)]])
     if nd > 2:
-        n2 = meta[t, 3 + 2 * MAX_DIMS]
-        idx2, w2 = _locate(bp, meta[t, 3 + MAX_DIMS], n2, x[meta[t, 3]])
+        n2 = meta[U(row + 3 + 2 * MAX_DIMS)]
+        idx2, w2 = _locate(bp, meta[U(row + 3 + MAX_DIMS)], n2, x[meta[U(row + 3)]])
     if nd > 3:
-        n3 = meta[t, 4 + 2 * MAX_DIMS]
-        idx3, w3 = _locate(bp, meta[t, 4 + MAX_DIMS], n3, x[meta[t, 4]])
+        n3 = meta[U(row + 4 + 2 * MAX_DIMS)]
+        idx3, w3 = _locate(bp, meta[U(row + 4 + MAX_DIMS)], n3, x[meta[U(row + 4)]])
     # strides of the C-ordered value block
     s3 = 1
     s2 = n3
@@ -149,7 +155,7 @@ def interp_packed(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64],
         weight = 1.0
         off = voff
         b = c & 1
-        if meta[t, 1 + 2 * MAX_DIMS] == 1:
+        if meta[U(row + 1 + 2 * MAX_DIMS)] == 1:
             if b:
                 continue
         off += (idx0 + b) * s0
@@ -173,8 +179,16 @@ def interp_packed(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64],
             off += (idx3 + b) * s3
             weight *= w3 if b else 1.0 - w3
         if weight != 0.0:
-            total += weight * vals[off]
+            total += weight * vals[U(off)]
     return total
+
+
+@njit(cache=True, error_model='numpy')
+def interp_packed(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64],
+                  vals: npt.NDArray[np.float64], t: int,
+                  x: npt.NDArray[np.float64]) -> float:
+    """Multilinear interpolation of packed table ``t`` at the variables ``x``."""
+    return interp_row(meta.reshape(-1), t * META_WIDTH, bp, vals, x)
 
 
 def shared_axes(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64], n_tables: int
@@ -208,12 +222,23 @@ def shared_axes(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64], n_tabl
 
 
 @njit(cache=True, error_model='numpy', inline='always')
+def locate_axes_flat(axmeta: npt.NDArray[np.int64], ax_off: int, n_axes: int,
+                     bp: npt.NDArray[np.float64], x: npt.NDArray[np.float64],
+                     idx: npt.NDArray[np.int64], idx_off: int, w: npt.NDArray[np.float64],
+                     w_off: int) -> None:
+    """:func:`locate_axes` on a flat copy of ``axmeta`` starting at ``axmeta[ax_off]``,
+    indices to ``idx[idx_off + axis]``."""
+    for a in range(n_axes):
+        r = ax_off + AXMETA_WIDTH * a
+        i, wt = _locate(bp, axmeta[U(r + 1)], axmeta[U(r + 2)], x[axmeta[U(r)]])
+        idx[U(idx_off + a)] = i
+        w[U(w_off + a)] = wt
+
+
+@njit(cache=True, error_model='numpy', inline='always')
 def locate_axes(axmeta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64],
                 x: npt.NDArray[np.float64], idx: npt.NDArray[np.int64],
                 w: npt.NDArray[np.float64], w_off: int) -> None:
     """Lower-breakpoint index and upper weight (at ``w[w_off + axis]``) of every distinct
     axis, clamped."""
-    for a in range(axmeta.shape[0]):
-        i, wt = _locate(bp, axmeta[a, 1], axmeta[a, 2], x[axmeta[a, 0]])
-        idx[a] = i
-        w[w_off + a] = wt
+    locate_axes_flat(axmeta.reshape(-1), 0, axmeta.shape[0], bp, x, idx, 0, w, w_off)
