@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -14,8 +15,10 @@ from terminal_sim_ros.scenario import load_scenario
 
 @pytest.fixture(scope='session')
 def calm_run() -> RunResult:
-    """calm_no_flare, the full 60 s (touchdown, strike, rollout)."""
-    return run_scenario(load_scenario('calm_no_flare'))
+    """calm_no_flare, the full 60 s (touchdown, strike, rollout), with its control period
+    set to the step so the bag holds every step (row for row the history)."""
+    scn = load_scenario('calm_no_flare')
+    return run_scenario(replace(scn, run=replace(scn.run, control_period_s=None)))
 
 
 @pytest.fixture(scope='session')

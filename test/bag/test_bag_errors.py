@@ -176,4 +176,6 @@ def test_cli_writes_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert 'wrote bag' in captured.err and 'scenario calm_no_flare' in captured.out
     data = read_bag(out)
     assert data.complete
-    assert len(data[T.ODOM]) == 201 and len(data[T.CLOCK]) == 201
+    # one message a control period (20 ms) over 1 s, both ends included
+    assert len(data[T.ODOM]) == 51 and len(data[T.CLOCK]) == 51
+    assert np.all(np.diff(data[T.CLOCK].log_time_ns) == 20_000_000)

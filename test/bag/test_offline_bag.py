@@ -202,7 +202,9 @@ def test_pilot_modes_and_recorded_commands(tmp_path: Path) -> None:
     mode = bag[T.MODE]
     assert mode.strings['data'] == ('approach', 'flare', 'touchdown')
     np.testing.assert_array_equal(mode.log_time_ns, [0, 500_000_000, 502_500_000])
-    np.testing.assert_array_equal(bag[T.COMMAND]['position'], cmd)
+    # one command message a control period: the rows at the period starts
+    np.testing.assert_array_equal(bag[T.COMMAND]['position'], cmd[::run.substeps])
+    assert run.substeps == 4
     with (tmp_path / 'flown' / 'flown_0.mcap').open('rb') as f:
         reader = make_reader(f)
         ch = next(c for c in reader.get_summary().channels.values() if c.topic == T.MODE)
