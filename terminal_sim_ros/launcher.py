@@ -99,8 +99,11 @@ def graph_params(opts: LaunchOptions, summary_file: Path) -> list[tuple[str, dic
     recording = opts.record is not None
     nodes: list[tuple[str, dict[str, Any]]] = []
     if recording:
+        # the contract's topics are subscribed up front; discovery only finds the others
+        # (/diagnostics, ...), so it can be slower than rosbag2's 0.1 s and cost less CPU
         nodes.append(('recorder_node', {'output': str(opts.record),
                                         'contract_scenario': opts.scenario,
+                                        'discovery_period_s': 0.5,
                                         'use_sim_time': True}))
     if opts.wind:
         nodes.append(('wind_node', {'scenario': opts.scenario, 'use_sim_time': True,
