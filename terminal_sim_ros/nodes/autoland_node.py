@@ -39,6 +39,8 @@ from terminal_sim_ros.nodes.common import (
     ParamSpec,
     declare_parameters,
     qos_profile,
+    quiet_pub,
+    quiet_sub,
     run_node,
 )
 from terminal_sim_ros.nodes.wind_node import POLL_PERIOD_S, load_run
@@ -104,8 +106,10 @@ class AutolandNode(ManagedNode, Node):
         D.air_data(sim.y[L.Y_V_AIR_BODY_MPS:L.Y_V_AIR_BODY_MPS + 3], 10.0, 0.0, 0.0)
         self._reset()
 
-        self._pub_cmd = self.create_publisher(JointState, T.COMMAND, qos_profile(T.SENSOR_QOS))
-        self._pub_mode = self.create_publisher(String, T.MODE, qos_profile(T.LATCHED_QOS))
+        self._pub_cmd = self.create_publisher(JointState, T.COMMAND, qos_profile(T.SENSOR_QOS),
+                                              event_callbacks=quiet_pub())
+        self._pub_mode = self.create_publisher(String, T.MODE, qos_profile(T.LATCHED_QOS),
+                                               event_callbacks=quiet_pub())
         wrenches = {T.wrench_topic(leg): leg for leg in self.legs}
         self.responder: D.Responder[Any, Answer] = D.Responder(
             (T.ODOM, T.AIRSPEED, T.ACCEL, T.SURFACES, T.STRUTS, *wrenches), self._compute,
@@ -134,7 +138,7 @@ class AutolandNode(ManagedNode, Node):
     def _subscribe(self, msg_type: Any, topic: str, decode: Any, qos: Any) -> None:
         def callback(msg: Any) -> None:
             self.responder.receive(topic, D.header_stamp_ns(msg.header), lambda: decode(msg))
-        self.create_subscription(msg_type, topic, callback, qos)
+        self.create_subscription(msg_type, topic, callback, qos, event_callbacks=quiet_sub())
 
     # --- the protocol hooks -------------------------------------------------------------
     def _poll(self) -> None:

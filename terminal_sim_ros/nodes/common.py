@@ -74,6 +74,25 @@ def qos_profile(qos: T.Qos) -> QoSProfile:
                       durability=dur)
 
 
+def quiet_sub() -> Any:
+    """Subscription event callbacks without rclpy's defaults (incompatible QoS / type).
+
+    rclpy adds two QoS event handlers to every subscription and publisher by default, and
+    the executor puts each into every wait set: in a node with ten topics they were more
+    than half of the entities it waits on each time (profiled on the autoland node). Our
+    own internal topics go without them; the command subscription, which external
+    autopilots publish to, keeps them so a mismatched QoS is reported.
+    """
+    from rclpy.event_handler import SubscriptionEventCallbacks
+    return SubscriptionEventCallbacks(use_default_callbacks=False)
+
+
+def quiet_pub() -> Any:
+    """Publisher event callbacks without rclpy's defaults (see :func:`quiet_sub`)."""
+    from rclpy.event_handler import PublisherEventCallbacks
+    return PublisherEventCallbacks(use_default_callbacks=False)
+
+
 # --- parameters ---------------------------------------------------------------------------
 @dataclass(frozen=True, slots=True)
 class ParamSpec:
@@ -172,7 +191,8 @@ class Diagnostics:
         self.counters: dict[str, int | float] = {}
         self.extra: dict[str, str] = {}
         self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS,
-                                          qos_profile(T.SENSOR_QOS))
+                                          qos_profile(T.SENSOR_QOS),
+                                          event_callbacks=quiet_pub())
         self._timer = node.create_timer(period_s, self.publish) if period_s > 0 else None
 
     def count(self, key: str, n: int = 1) -> None:

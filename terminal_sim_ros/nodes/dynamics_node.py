@@ -58,15 +58,17 @@ from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.nodes import conversions as C
 from terminal_sim_ros.nodes.command_filter import REASONS, CommandLimits, filter_command
 from terminal_sim_ros.nodes.common import (
+    Diagnostics,
     EXIT_FAILED,
     EXIT_OK,
     EXIT_TIMEOUT,
-    Diagnostics,
     ManagedNode,
     NodeConfigError,
     ParamSpec,
     declare_parameters,
     qos_profile,
+    quiet_pub,
+    quiet_sub,
     run_node,
 )
 from terminal_sim_ros.scenario import Scenario, load_scenario
@@ -447,7 +449,9 @@ class DynamicsNode(Node, ManagedNode):
         self.specs = specs
         self.encoder = MessageEncoder(specs, sim.leg_names, sim.point_names)
         self.pubs = {s.name: self.create_publisher(_message_type(s.msgtype), s.name,
-                                                   qos_profile(s.qos)) for s in specs}
+                                                   qos_profile(s.qos),
+                                                   event_callbacks=quiet_pub())
+                     for s in specs}
         from sensor_msgs.msg import JointState
         from std_msgs.msg import String
         self.sub_command = self.create_subscription(
@@ -456,10 +460,13 @@ class DynamicsNode(Node, ManagedNode):
         if cfg.use_wind_topic:
             from geometry_msgs.msg import Vector3Stamped
             self.sub_wind = self.create_subscription(
-                Vector3Stamped, T.WIND, self._on_wind, qos_profile(T.SENSOR_QOS))
+                Vector3Stamped, T.WIND, self._on_wind, qos_profile(T.SENSOR_QOS),
+                event_callbacks=quiet_sub())
             self.sub_rate = self.create_subscription(
-                Vector3Stamped, T.WIND_RATE, self._on_wind_rate, qos_profile(T.SENSOR_QOS))
-        self.create_subscription(String, T.MODE, self._on_mode, qos_profile(T.LATCHED_QOS))
+                Vector3Stamped, T.WIND_RATE, self._on_wind_rate, qos_profile(T.SENSOR_QOS),
+                event_callbacks=quiet_sub())
+        self.create_subscription(String, T.MODE, self._on_mode, qos_profile(T.LATCHED_QOS),
+                                 event_callbacks=quiet_sub())
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
 

@@ -75,12 +75,14 @@ from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.writer import DEFAULT_CHUNK_SIZE, BagWriter, check_output_path
 from terminal_sim_ros.nodes.common import (
-    EXIT_OK,
     Diagnostics,
+    EXIT_OK,
     ManagedNode,
     NodeConfigError,
     ParamSpec,
     declare_parameters,
+    quiet_pub,
+    quiet_sub,
     run_node,
 )
 
@@ -413,7 +415,8 @@ class RecorderNode(Node, ManagedNode):
             if st.subscription is not None:
                 self.destroy_subscription(st.subscription)
         st.subscription = self.create_subscription(
-            cls, name, self._callback(st), self._qos(reliable, transient_local), raw=True)
+            cls, name, self._callback(st), self._qos(reliable, transient_local), raw=True,
+            event_callbacks=quiet_sub())
 
     def _qos(self, reliable: bool, transient_local: bool) -> QoSProfile:
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy

@@ -541,7 +541,9 @@ def test_paced_keeps_the_real_time_factor(nodes: list[NodeProcess], peer: Peer) 
           v['tick_jitter_ms.p50'], v['tick_jitter_ms.p99'], v['tick_jitter_ms.max'],
           'overruns', v['tick_overruns'])
     assert abs(float(v['real_time_factor_run']) / rtf - 1.0) < 0.05
-    assert float(v['tick_jitter_ms.p99']) < 1e3 * 0.02 / rtf * 4
+    # the median tick is on time; the tail depends on what else runs on the two cores (alone
+    # p99 0.4 ms, beside a lockstep graph test 85 ms): bench/bench_graph.py measures it
+    assert float(v['tick_jitter_ms.p50']) < 1e3 * 0.02 / rtf / 4
     # no autopilot published: WARN about the silence
     assert any(s.level == 1 and 'no command for' in s.message for s in peer.statuses)
 
