@@ -144,7 +144,7 @@ class AutolandNode(ManagedNode, Node):
     def _poll(self) -> None:
         self.responder.poll()
         if self.responder.started:
-            self._poll_timer.cancel()
+            self.destroy_timer(self._poll_timer)   # out of the wait set for good
 
     def _subscribers_ready(self) -> bool:
         return self._pub_cmd.get_subscription_count() >= self.params['min_subscribers']

@@ -122,7 +122,8 @@ JITTER_WINDOW = 100_000              # ticks kept for the jitter percentiles (33
 MAX_LAG_S = 0.25                     # paced: a backlog beyond this much wall time is dropped
 MAX_CATCH_UP = 20                    # paced: periods stepped in one timer callback at most
 TICK_EARLY = 0.05                    # paced: a tick this early (fraction of it) is due
-WATCHDOG_PERIOD_S = 0.02             # discovery and lockstep-timeout checks
+WATCHDOG_PERIOD_S = 0.02             # discovery checks (before the start)
+RUN_WATCHDOG_PERIOD_S = 0.1          # lockstep-timeout checks once running (fewer wakeups)
 
 
 @dataclass(frozen=True, slots=True)
@@ -499,7 +500,9 @@ class DynamicsNode(Node, ManagedNode):
             self.diag.counters[key] = 0
 
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(WATCHDOG_PERIOD_S, self._watchdog, clock=steady)
+        self._steady = steady
+        self._watchdog_timer = self.create_timer(WATCHDOG_PERIOD_S, self._watchdog,
+                                                 clock=steady)
         self.create_timer(cfg.diagnostics_period_s, self._publish_status, clock=steady)
         self.tick_timer = None
         if not cfg.lockstep:
@@ -573,6 +576,9 @@ class DynamicsNode(Node, ManagedNode):
 
     def _start(self) -> None:
         self.started = True
+        self.destroy_timer(self._watchdog_timer)
+        self._watchdog_timer = self.create_timer(RUN_WATCHDOG_PERIOD_S, self._watchdog,
+                                                 clock=self._steady)
         self._t_run_start = time.monotonic()
         self._sim_run_start = self.loop.time_s
         self._diag_wall = self._t_run_start
