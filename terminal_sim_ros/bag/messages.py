@@ -97,22 +97,20 @@ class Rows:
                     c)
 
     @staticmethod
-    def from_simulation(sim: Simulation) -> Rows:
+    def from_simulation(sim: Simulation, y: Arr | None = None) -> Rows:
         """The one current row of a stepping :class:`Simulation` (what a live node sends).
 
-        Note the outputs of :meth:`Simulation.step` are evaluated at the step's end.
+        ``y``: the outputs to send (default ``sim.y``, evaluated where the last step left
+        them; the dynamics node passes the outputs evaluated at the current state).
         """
+        out = sim.y if y is None else y
         return Rows(np.array([sim.time_s]), sim.x[None, :].copy(), sim.act[None, :].copy(),
-                    sim.y[None, :].copy(), sim.env[None, :].copy(), sim.cmd[None, :].copy())
+                    out[None, :].copy(), sim.env[None, :].copy(), sim.cmd[None, :].copy())
 
 
-def _stamp(rows: Rows, prefix: str = 'header.stamp') -> Fields:
-    # one conversion per Rows object: every topic of an instant carries the same stamp
-    cached = rows.__dict__.get('_sec_nanosec')
-    if cached is None:
-        cached = C.sec_nanosec(C.stamp_ns(rows.time_s))
-        object.__setattr__(rows, '_sec_nanosec', cached)
-    sec, nsec = cached
+def _stamp(stamp: tuple[npt.NDArray[np.int32], npt.NDArray[np.uint32]],
+           prefix: str = 'header.stamp') -> Fields:
+    sec, nsec = stamp
     return {f'{prefix}.sec': sec, f'{prefix}.nanosec': nsec}
 
 
@@ -157,10 +155,12 @@ def topic_fields(rows: Rows, params: Arr, leg_names: tuple[str, ...],
     """
     x, y = rows.x, rows.y
     out: dict[str, Fields] = {}
-    out[T.CLOCK] = _stamp(rows, 'clock')
+    # one conversion for every topic: all messages of an instant carry the same stamp
+    stamp = C.sec_nanosec(C.stamp_ns(rows.time_s))
+    out[T.CLOCK] = _stamp(stamp, 'clock')
     q = C.quaternion_runway_from_base_link(x[:, L.X_EULER_RAD], x[:, L.X_EULER_RAD + 1],
                                            x[:, L.X_EULER_RAD + 2])
-    odom = _stamp(rows)
+    odom = _stamp(stamp)
     odom |= _xyz('pose.pose.position', C.runway_from_rwy(x[:, L.X_P_RWY_M:L.X_P_RWY_M + 3]))
     odom |= {'pose.pose.orientation.x': q[:, 0], 'pose.pose.orientation.y': q[:, 1],
              'pose.pose.orientation.z': q[:, 2], 'pose.pose.orientation.w': q[:, 3]}
@@ -169,38 +169,38 @@ def topic_fields(rows: Rows, params: Arr, leg_names: tuple[str, ...],
     odom |= _xyz('twist.twist.angular',
                  C.flu_from_frd(x[:, L.X_OMEGA_BODY_RADPS:L.X_OMEGA_BODY_RADPS + 3]))
     out[T.ODOM] = odom
-    out[T.AIRSPEED] = _stamp(rows) | _xyz(
+    out[T.AIRSPEED] = _stamp(stamp) | _xyz(
         'vector', C.flu_from_frd(y[:, L.Y_V_AIR_BODY_MPS:L.Y_V_AIR_BODY_MPS + 3]))
-    out[T.ACCEL] = (_stamp(rows)
+    out[T.ACCEL] = (_stamp(stamp)
                     | _xyz('accel.linear', C.specific_force_flu_mps2(
                         y[:, L.Y_LOAD_FACTOR:L.Y_LOAD_FACTOR + 3]))
                     | _xyz('accel.angular',
                            C.flu_from_frd(y[:, L.Y_OMEGA_DOT:L.Y_OMEGA_DOT + 3])))
-    out[T.SURFACES] = _stamp(rows) | {'position': rows.act}
+    out[T.SURFACES] = _stamp(stamp) | {'position': rows.act}
     n_legs = len(leg_names)
     leg = np.stack([y[:, L.Y_LEG0 + L.NY_LEG * i:L.Y_LEG0 + L.NY_LEG * (i + 1)]
                     for i in range(n_legs)], axis=1)                  # (n, legs, NY_LEG)
-    out[T.STRUTS] = _stamp(rows) | {'position': leg[:, :, L.YL_STROKE_M],
+    out[T.STRUTS] = _stamp(stamp) | {'position': leg[:, :, L.YL_STROKE_M],
                                     'velocity': leg[:, :, L.YL_STROKE_RATE_MPS],
                                     'effort': leg[:, :, L.YL_STRUT_FORCE_N]}
     arms = leg_moment_arms_m(params, rows, n_legs)
     for i, name in enumerate(leg_names):
         f_frd = leg[:, i, L.YL_FORCE_BODY_N:L.YL_FORCE_BODY_N + 3]
         m_frd = _cross(arms[:, i, :], f_frd)
-        out[T.wrench_topic(name)] = (_stamp(rows) | _xyz('wrench.force', C.flu_from_frd(f_frd))
+        out[T.wrench_topic(name)] = (_stamp(stamp) | _xyz('wrench.force', C.flu_from_frd(f_frd))
                                      | _xyz('wrench.torque', C.flu_from_frd(m_frd)))
     base = L.Y_LEG0 + L.NY_LEG * n_legs
     for j, name in enumerate(point_names):
         clearance = y[:, base + L.NY_POINT * j + L.YP_CLEARANCE_M]
-        out[T.clearance_topic(name)] = _stamp(rows) | {
+        out[T.clearance_topic(name)] = _stamp(stamp) | {
             'range': clearance, 'min_range': np.full(rows.n, -np.inf),
             'max_range': np.full(rows.n, np.inf)}
-    out[T.WIND] = _stamp(rows) | _xyz(
+    out[T.WIND] = _stamp(stamp) | _xyz(
         'vector', C.runway_from_rwy(rows.env[:, L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3]))
-    out[T.WIND_RATE] = _stamp(rows) | _xyz(
+    out[T.WIND_RATE] = _stamp(stamp) | _xyz(
         'vector', C.runway_from_rwy(rows.env[:, L.E_GUST_RATE_RADPS:L.E_GUST_RATE_RADPS + 3]))
     if rows.cmd is not None:
-        out[T.COMMAND] = _stamp(rows) | {'position': rows.cmd}
+        out[T.COMMAND] = _stamp(stamp) | {'position': rows.cmd}
     return out
 
 

@@ -10,6 +10,7 @@ line of 80 ``=`` and a ``MSG: pkg/Type`` line (``LocalMessageDefinitionSource::g
 from __future__ import annotations
 
 from functools import cache, lru_cache
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from terminal_sim_ros.bag.definitions import MSG_TEXT, TYPE_HASH
@@ -30,17 +31,14 @@ def _text(type_name: str) -> str:
                        f'{sorted(MSG_TEXT)})') from None
 
 
-@cache
-def full_msgdef(type_name: str) -> str:
-    """The concatenated definition rosbag2 writes as the schema of ``type_name``.
-
-    Args:
-        type_name: ``pkg/msg/Type``, e.g. ``nav_msgs/msg/Odometry``.
+def concatenate(type_name: str, text_of: Callable[[str], str]) -> str:
+    """rosbag2's concatenation of ``type_name``'s definition with its dependencies, the
+    ``.msg`` texts coming from ``text_of(pkg/msg/Type)``.
     """
     seen: set[str] = set()
 
     def rec(t: str) -> str:
-        text = _text(t)
+        text = text_of(t)
         out = text
         for dep in dependencies(t, text):
             if dep not in seen:
@@ -50,6 +48,17 @@ def full_msgdef(type_name: str) -> str:
         return out
 
     return rec(type_name)
+
+
+@cache
+def full_msgdef(type_name: str) -> str:
+    """The concatenated definition rosbag2 writes as the schema of ``type_name``, from the
+    shipped texts.
+
+    Args:
+        type_name: ``pkg/msg/Type``, e.g. ``nav_msgs/msg/Odometry``.
+    """
+    return concatenate(type_name, _text)
 
 
 def type_hash(type_name: str) -> str:

@@ -74,6 +74,15 @@ def qos_profile(qos: T.Qos) -> QoSProfile:
                       durability=dur)
 
 
+def qos_keep_last(depth: int, *, reliable: bool, transient_local: bool) -> QoSProfile:
+    """A keep_last profile of ``depth`` with the given reliability and durability (what the
+    recorder subscribes with and the replay publishes with, adapted to a topic's offers)."""
+    return qos_profile(T.Qos(
+        depth=depth,
+        reliability=T.Reliability.RELIABLE if reliable else T.Reliability.BEST_EFFORT,
+        durability=T.Durability.TRANSIENT_LOCAL if transient_local else T.Durability.VOLATILE))
+
+
 def quiet_sub() -> Any:
     """Subscription event callbacks without rclpy's defaults (incompatible QoS / type).
 
@@ -225,6 +234,22 @@ class Diagnostics:
         self._pub.publish(msg)
 
 
+def publish_responder_status(diag: Diagnostics, responder: Any) -> None:
+    """The status of a node answering states through a
+    :class:`terminal_sim_ros.nodes.state_decode.Responder` (the wind and autoland nodes):
+    its counters and compute times, WARN after rejected inputs or unanswered sets."""
+    r = responder
+    diag.counters.update(r.counters)
+    diag.counters.update(r.times.counters())
+    if r.counters['rejected_inputs'] or r.counters['no_answer']:
+        diag.set(Diagnostics.WARN, f'rejected inputs, last: {r.last_error}')
+    elif r.waiting:
+        diag.set(Diagnostics.OK, 'waiting for subscribers before the first answer')
+    elif r.counters['answered']:
+        diag.set(Diagnostics.OK, 'answering')
+    diag.publish()
+
+
 def _fmt(v: int | float) -> str:
     return str(v) if isinstance(v, int) else f'{v:.6g}'
 
@@ -237,6 +262,11 @@ class ManagedNode:
 
     exit_code: int | None = None
     exit_reason: str = ''
+    drain_on_exit_s: float = 0.0       # > 0: on exit, take what is queued first (recorder)
+
+    def progress(self) -> int:
+        """A count that grows while the node takes queued messages (for the exit drain)."""
+        return 0
 
     def request_exit(self, code: int, reason: str = '') -> None:
         """Stop spinning and exit the process with ``code``."""
@@ -248,11 +278,30 @@ class ManagedNode:
         """Release resources; called once after spinning stops."""
 
 
+def _drain(node: Any, executor: Any) -> None:
+    """Keep taking callbacks while the node makes progress, up to ``drain_on_exit_s``: a
+    recorder stopped by a signal first writes what DDS already delivered to it."""
+    import time
+
+    import rclpy
+    drain_s = float(getattr(node, 'drain_on_exit_s', 0.0))
+    if drain_s <= 0.0:
+        return
+    end = time.monotonic() + drain_s
+    last = node.progress()
+    while time.monotonic() < end and rclpy.ok():
+        executor.spin_once(timeout_sec=0.05)
+        now = node.progress()
+        if now == last:
+            return
+        last = now
+
+
 def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> int:
     """Start rclpy, build the node with ``factory()``, spin until done; return the exit code.
 
-    SIGINT and SIGTERM end the spin (the node's ``close()`` then runs); a second signal
-    during ``close()`` is ignored. A :class:`NodeConfigError` from the factory is printed
+    SIGINT and SIGTERM end the spin; a node with ``drain_on_exit_s`` then takes what is
+    already queued, and its ``close()`` runs; a second signal during that is ignored. A :class:`NodeConfigError` from the factory is printed
     as one line and gives exit code 2.
     """
     prepare_environment()
@@ -268,6 +317,7 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     node = None
+    executor = None
     code = EXIT_OK
     try:
         try:
@@ -288,6 +338,8 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
     finally:
         for s in old:
             signal.signal(s, signal.SIG_IGN)
+        if node is not None and executor is not None:
+            _drain(node, executor)
         if node is not None:
             close = getattr(node, 'close', None)
             if close is not None:

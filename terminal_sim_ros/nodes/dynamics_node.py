@@ -250,10 +250,8 @@ class ClosedLoop:
     def rows(self) -> Rows:
         """The current row (time, state, actuators, outputs ``yk`` at this state, wind,
         commands) to publish."""
-        sim = self.sim
-        sim.time_s = self.time_s
-        return Rows(np.array([sim.time_s]), sim.x[None, :].copy(), sim.act[None, :].copy(),
-                    self.yk[None, :].copy(), sim.env[None, :].copy(), sim.cmd[None, :].copy())
+        self.sim.time_s = self.time_s
+        return Rows.from_simulation(self.sim, self.yk)
 
     # stepping -----------------------------------------------------------------------------
     def begin_period(self) -> None:

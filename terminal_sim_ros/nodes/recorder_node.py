@@ -75,12 +75,13 @@ from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.writer import DEFAULT_CHUNK_SIZE, BagWriter, check_output_path
 from terminal_sim_ros.nodes.common import (
-    Diagnostics,
     EXIT_OK,
+    Diagnostics,
     ManagedNode,
     NodeConfigError,
     ParamSpec,
     declare_parameters,
+    qos_keep_last,
     quiet_pub,
     quiet_sub,
     run_node,
@@ -220,25 +221,13 @@ def definition_text(msgtype: str) -> str:
     Raises:
         BagError: neither shipped nor installed (``.msg``).
     """
-    from terminal_sim_ros.bag.gen_definitions import dependencies
-    from terminal_sim_ros.bag.msgdefs import SEPARATOR, full_msgdef
+    from terminal_sim_ros.bag.msgdefs import concatenate, full_msgdef
     try:
         return full_msgdef(msgtype)
     except BagError:
         pass
-    seen: set[str] = set()
-
-    def rec(t: str) -> str:
-        text = _installed_file(t, '.msg').read_text(encoding='utf-8')
-        out = text
-        for dep in dependencies(t, text):
-            if dep not in seen:
-                seen.add(dep)
-                pkg, _, name = dep.split('/')
-                out += f'\n{SEPARATOR}\nMSG: {pkg}/{name}\n' + rec(dep)
-        return out
-
-    return rec(msgtype)
+    return concatenate(msgtype,
+                       lambda t: _installed_file(t, '.msg').read_text(encoding='utf-8'))
 
 
 @cache
@@ -419,12 +408,8 @@ class RecorderNode(Node, ManagedNode):
             event_callbacks=quiet_sub())
 
     def _qos(self, reliable: bool, transient_local: bool) -> QoSProfile:
-        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-        return QoSProfile(
-            history=HistoryPolicy.KEEP_LAST, depth=self.cfg.qos_depth,
-            reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-            durability=(DurabilityPolicy.TRANSIENT_LOCAL if transient_local
-                        else DurabilityPolicy.VOLATILE))
+        return qos_keep_last(self.cfg.qos_depth, reliable=reliable,
+                             transient_local=transient_local)
 
     def _skip(self, name: str, why: str) -> None:
         if name not in self._skipped:
@@ -602,6 +587,12 @@ class RecorderNode(Node, ManagedNode):
                 why.append(f'skipped: {", ".join(sorted(self._skipped))}')
             self.diagnostics.set(Diagnostics.WARN, '; '.join(why))
         self.diagnostics.publish()
+
+    drain_on_exit_s = 2.0       # on SIGINT/SIGTERM, first write what DDS already delivered
+
+    def progress(self) -> int:
+        """Messages taken so far (the exit drain stops when this stops growing)."""
+        return self._received
 
     def close(self) -> None:
         """Finish the bag (summary, statistics, metadata.yaml) and report what it holds."""

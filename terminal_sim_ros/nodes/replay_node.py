@@ -64,6 +64,7 @@ from terminal_sim_ros.nodes.common import (
     NodeConfigError,
     ParamSpec,
     declare_parameters,
+    qos_keep_last,
     run_node,
 )
 from terminal_sim_ros.nodes.recorder_node import declare_string_list, message_class
@@ -254,12 +255,8 @@ class ReplayNode(Node, ManagedNode):
         return played
 
     def _qos(self, reliable: bool, transient_local: bool) -> QoSProfile:
-        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-        return QoSProfile(
-            history=HistoryPolicy.KEEP_LAST, depth=self.cfg.qos_depth,
-            reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-            durability=(DurabilityPolicy.TRANSIENT_LOCAL if transient_local
-                        else DurabilityPolicy.VOLATILE))
+        return qos_keep_last(self.cfg.qos_depth, reliable=reliable,
+                             transient_local=transient_local)
 
     # --- services -----------------------------------------------------------------------------
     def _on_pause(self, _req: Any, resp: Any) -> Any:

@@ -36,6 +36,7 @@ from terminal_sim_ros.nodes.common import (
     NodeConfigError,
     ParamSpec,
     declare_parameters,
+    publish_responder_status,
     qos_profile,
     quiet_pub,
     quiet_sub,
@@ -181,17 +182,7 @@ class WindNode(ManagedNode, Node):
 
     def publish_diagnostics(self) -> None:
         """Counters and status on ``/diagnostics``."""
-        r = self.responder
-        d = self.diagnostics
-        d.counters.update(r.counters)
-        d.counters.update(r.times.counters())
-        if r.counters['rejected_inputs'] or r.counters['no_answer']:
-            d.set(Diagnostics.WARN, f'rejected inputs, last: {r.last_error}')
-        elif r.waiting:
-            d.set(Diagnostics.OK, 'waiting for subscribers before the first answer')
-        elif r.counters['answered']:
-            d.set(Diagnostics.OK, 'answering')
-        d.publish()
+        publish_responder_status(self.diagnostics, self.responder)
 
 
 def main(args: Sequence[str] | None = None) -> int:
