@@ -18,9 +18,13 @@ its parameters, reports its health on ``/diagnostics`` and stops.
 
 from __future__ import annotations
 
+import atexit
+import faulthandler
+import gc
 import os
 import signal
 import sys
+import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,6 +44,10 @@ EXIT_OK = 0
 EXIT_CONFIG = 2          # bad parameter or data file
 EXIT_TIMEOUT = 3         # lockstep: the answering command did not come
 EXIT_FAILED = 4          # the run failed (numerical error, ...)
+
+TEARDOWN_LIMIT_S = 60.0  # close, destroy and shut down after the drain, at most
+EXIT_LIMIT_S = 20.0      # interpreter exit after run_node returned, at most
+_EXIT_BOUND = False
 
 
 class NodeConfigError(Exception):
@@ -301,8 +309,14 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
     """Start rclpy, build the node with ``factory()``, spin until done; return the exit code.
 
     SIGINT and SIGTERM end the spin; a node with ``drain_on_exit_s`` then takes what is
-    already queued, and its ``close()`` runs; a second signal during that is ignored. A :class:`NodeConfigError` from the factory is printed
-    as one line and gives exit code 2.
+    already queued, and its ``close()`` runs; a second signal during that is ignored. A
+    :class:`NodeConfigError` from the factory is printed as one line and gives exit code 2.
+
+    A factory that fails leaves a half-built node (its rcl handle, services, publishers) in
+    reference cycles. Those are collected here, before ``rclpy.shutdown()``: left to the
+    interpreter's final collection they would destroy the DDS participant after the context
+    is gone, and Fast DDS 3.2 can then spin for ever in ``DomainParticipant::set_listener``
+    (seen about once in a few hundred starts with several participants starting at once).
     """
     prepare_environment()
     import rclpy
@@ -320,11 +334,18 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
     executor = None
     code = EXIT_OK
     try:
+        # return only after the except blocks: while one runs, its traceback holds the node
+        build_failed = 0
         try:
             node = factory()
         except NodeConfigError as err:
             print(f'error: {err}', file=sys.stderr)
-            return EXIT_CONFIG
+            build_failed = EXIT_CONFIG
+        except Exception:   # a bug: show the traceback, still free the node before shutdown
+            traceback.print_exc()
+            build_failed = 1
+        if build_failed:
+            return build_failed
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         while rclpy.ok() and not stop['signal'] and getattr(node, 'exit_code', None) is None:
@@ -338,6 +359,10 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
     finally:
         for s in old:
             signal.signal(s, signal.SIG_IGN)
+        # signals are ignored from here on: a teardown stuck in the middleware must not leave a
+        # process nobody can stop with SIGTERM, so a C watchdog ends it (tracebacks, exit 1)
+        faulthandler.dump_traceback_later(
+            TEARDOWN_LIMIT_S + float(getattr(node, 'drain_on_exit_s', 0.0)), exit=True)
         if node is not None and executor is not None:
             _drain(node, executor)
         if node is not None:
@@ -345,6 +370,18 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
             if close is not None:
                 close()
             node.destroy_node()
+        gc.collect()
         if rclpy.ok():
             rclpy.shutdown()
+        faulthandler.cancel_dump_traceback_later()
+        _bound_interpreter_exit()
     return code
+
+
+def _bound_interpreter_exit() -> None:
+    """Arm the same watchdog when the interpreter exits (its final collection may still free
+    middleware objects), once per process."""
+    global _EXIT_BOUND
+    if not _EXIT_BOUND:
+        _EXIT_BOUND = True
+        atexit.register(faulthandler.dump_traceback_later, EXIT_LIMIT_S, exit=True)

@@ -1,0 +1,87 @@
+"""How a node process ends: a failed build frees the half-built node while DDS is still up, and
+a teardown stuck in the middleware cannot keep a process alive that ignores signals.
+
+A CI run once timed out on a recorder that had printed its one-line parameter error and then
+spun for ever: the half-built node sat in reference cycles until the interpreter's final
+collection, which destroyed its DDS participant after ``rclpy.shutdown()``, and Fast DDS 3.2
+never returned from ``DomainParticipant::set_listener``. With the cyclic collector switched
+off the same leftover is certain, which is how the first test makes the case reproducible.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+_BUILD_FAILS = r'''
+import gc, sys, weakref
+import rclpy
+from rclpy.node import Node
+from terminal_sim_ros.nodes import common
+
+gc.disable()            # only the explicit collection in run_node may free cycles
+built = []
+
+class HalfBuilt(Node):
+    def __init__(self):
+        super().__init__('half_built')
+        self.timer = self.create_timer(1.0, self.tick)   # node -> timer -> bound method -> node
+        built.append(weakref.ref(self))
+        raise common.NodeConfigError('parameter x: broken on purpose')
+
+    def tick(self):
+        pass
+
+real_shutdown = rclpy.shutdown
+
+def shutdown(*args, **kwargs):
+    print('alive at shutdown:', sum(ref() is not None for ref in built))
+    return real_shutdown(*args, **kwargs)
+
+rclpy.shutdown = shutdown
+sys.exit(common.run_node(HalfBuilt, ['half_built']))
+'''
+
+_CLOSE_HANGS = r'''
+import sys, time
+from rclpy.node import Node
+from terminal_sim_ros.nodes import common
+
+common.TEARDOWN_LIMIT_S = 1.0
+
+class Stuck(common.ManagedNode, Node):
+    def __init__(self):
+        super().__init__('stuck_close')
+        self.create_timer(0.05, lambda: self.request_exit(common.EXIT_OK, 'done'))
+
+    def close(self):
+        time.sleep(600.0)
+
+sys.exit(common.run_node(Stuck, ['stuck_close']))
+'''
+
+
+def _run(script: str, tmp_path: Path, timeout_s: float) -> subprocess.CompletedProcess[str]:
+    path = tmp_path / 'script.py'
+    path.write_text(script)
+    return subprocess.run([sys.executable, str(path)], capture_output=True, text=True,
+                          timeout=timeout_s, env=dict(os.environ))
+
+
+def test_failed_build_frees_the_node_before_shutdown(tmp_path: Path) -> None:
+    done = _run(_BUILD_FAILS, tmp_path, 60.0)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.strip() == 'error: parameter x: broken on purpose'
+    assert 'alive at shutdown: 0' in done.stdout, done.stdout
+
+
+def test_stuck_teardown_ends_the_process(tmp_path: Path) -> None:
+    start = time.monotonic()
+    done = _run(_CLOSE_HANGS, tmp_path, 60.0)
+    took_s = time.monotonic() - start
+    assert done.returncode == 1, (done.returncode, done.stderr)
+    assert 'Timeout' in done.stderr and 'close' in done.stderr, done.stderr
+    assert took_s < 30.0
