@@ -30,15 +30,162 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit
 from scipy.optimize import least_squares
 
 from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core.aero import AeroArrays
 from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.simulation import Simulation
 
 Arr = npt.NDArray[np.float64]
+
+
+# flight-trim unknowns z: theta, phi, psi, ground speed, elevator, aileron, rudder, throttle
+N_Z = 8
+_MOMENT_SCALE = 10.0          # angular accelerations weigh 10x (1 rad/s^2 against 1 g)
+
+
+@njit(cache=True, error_model='numpy')
+def _flight_state(z: Arr, base_x: Arr, base_act: Arr, gamma_rad: float, x: Arr,
+                  act: Arr) -> None:
+    """State and actuators of the unknowns ``z``: the ground velocity along the runway axis
+    at ``gamma_rad``, rotated into body axes (runway-from-body DCM, Stevens & Lewis eq.
+    1.3-20)."""
+    for i in range(x.shape[0]):
+        x[i] = base_x[i]
+    for i in range(act.shape[0]):
+        act[i] = base_act[i]
+    theta, phi, psi, vg = z[0], z[1], z[2], z[3]
+    x[6] = phi
+    x[7] = theta
+    x[8] = psi
+    vn = vg * math.cos(gamma_rad)
+    vd = -vg * math.sin(gamma_rad)
+    cph, sph = math.cos(phi), math.sin(phi)
+    cth, sth = math.cos(theta), math.sin(theta)
+    cps, sps = math.cos(psi), math.sin(psi)
+    x[3] = cth * cps * vn - sth * vd
+    x[4] = (sph * sth * cps - cph * sps) * vn + sph * cth * vd
+    x[5] = (cph * sth * cps + sph * sps) * vn + cph * cth * vd
+    act[L.A_ELEVATOR_RAD] = z[4]
+    act[L.A_AILERON_RAD] = z[5]
+    act[L.A_RUDDER_RAD] = z[6]
+    act[L.A_THROTTLE] = z[7]
+
+
+@njit(cache=True, error_model='numpy')
+def _flight_residual(z: Arr, base_x: Arr, base_act: Arr, env: Arr, p: Arr, aero: AeroArrays,
+                     gamma_rad: float, airspeed_mps: float, wing_low: bool, x: Arr, act: Arr,
+                     xdot: Arr, y: Arr, r: Arr) -> None:
+    """The trim residuals: linear accelerations in g, angular ones x 10, the airspeed error
+    (relative) and the technique's condition (heading zero, or sideslip zero)."""
+    _flight_state(z, base_x, base_act, gamma_rad, x, act)
+    derivatives(x, act, env, p, aero, xdot, y, True)
+    for i in range(3):
+        r[i] = xdot[3 + i] / 9.81
+        r[3 + i] = xdot[9 + i] * _MOMENT_SCALE
+    r[6] = (y[L.Y_AIRSPEED_MPS] - airspeed_mps) / airspeed_mps
+    r[7] = z[2] if wing_low else y[L.Y_BETA_RAD]
+
+
+@njit(cache=True, error_model='numpy')
+def _solve_linear(a: Arr, b: Arr) -> bool:
+    """Solve ``a x = b`` in place (``b`` becomes x) by Gaussian elimination with partial
+    pivoting; False when ``a`` is singular to working precision."""
+    n = b.shape[0]
+    for c in range(n):
+        piv = c
+        for i in range(c + 1, n):
+            if abs(a[i, c]) > abs(a[piv, c]):
+                piv = i
+        if not abs(a[piv, c]) > 1e-300:
+            return False
+        if piv != c:
+            for j in range(n):
+                a[c, j], a[piv, j] = a[piv, j], a[c, j]
+            b[c], b[piv] = b[piv], b[c]
+        for i in range(c + 1, n):
+            f = a[i, c] / a[c, c]
+            for j in range(c, n):
+                a[i, j] -= f * a[c, j]
+            b[i] -= f * b[c]
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc -= a[i, j] * b[j]
+        b[i] = acc / a[i, i]
+    return True
+
+
+@njit(cache=True, error_model='numpy')
+def _newton_flight(z: Arr, lo: Arr, hi: Arr, base_x: Arr, base_act: Arr, env: Arr, p: Arr,
+                   aero: AeroArrays, gamma_rad: float, airspeed_mps: float, wing_low: bool,
+                   tol: float, max_iter: int, y: Arr) -> float:
+    """Damped Newton on the trim residuals from ``z`` (updated in place), kept inside the
+    bounds, forward-difference Jacobian (``y``: room for the model's outputs); returns the
+    largest residual left (inf if it went NaN)."""
+    n = z.shape[0]
+    x = np.empty_like(base_x)
+    act = np.empty_like(base_act)
+    xdot = np.empty_like(base_x)
+    r = np.empty(n)
+    r_try = np.empty(n)
+    jac = np.empty((n, n))
+    dz = np.empty(n)
+    z_try = np.empty(n)
+    _flight_residual(z, base_x, base_act, env, p, aero, gamma_rad, airspeed_mps, wing_low,
+                     x, act, xdot, y, r)
+    norm = 0.0
+    for i in range(n):
+        norm += r[i] * r[i]
+    for _ in range(max_iter):
+        worst = 0.0
+        for i in range(n):
+            worst = max(worst, abs(r[i]))
+        if not worst > tol:      # converged (NaN falls through to the iterations' end)
+            return worst
+        for j in range(n):
+            h = 1e-7 * max(1.0, abs(z[j]))
+            if z[j] + h > hi[j]:
+                h = -h
+            for i in range(n):
+                z_try[i] = z[i]
+            z_try[j] += h
+            _flight_residual(z_try, base_x, base_act, env, p, aero, gamma_rad, airspeed_mps,
+                             wing_low, x, act, xdot, y, r_try)
+            for i in range(n):
+                jac[i, j] = (r_try[i] - r[i]) / h
+        for i in range(n):
+            dz[i] = -r[i]
+        if not _solve_linear(jac, dz):
+            break
+        lam = 1.0
+        accepted = False
+        while lam > 1e-6:
+            for i in range(n):
+                z_try[i] = min(hi[i], max(lo[i], z[i] + lam * dz[i]))
+            _flight_residual(z_try, base_x, base_act, env, p, aero, gamma_rad, airspeed_mps,
+                             wing_low, x, act, xdot, y, r_try)
+            norm_try = 0.0
+            for i in range(n):
+                norm_try += r_try[i] * r_try[i]
+            if norm_try < norm * (1.0 - 1e-4 * lam):
+                accepted = True
+                break
+            lam *= 0.5
+        if not accepted:
+            break
+        for i in range(n):
+            z[i] = z_try[i]
+            r[i] = r_try[i]
+        norm = norm_try
+    worst = 0.0
+    for i in range(n):
+        worst = max(worst, abs(r[i]))
+    return worst if worst == worst else math.inf
 
 
 class TrimError(TerminalSimError):
@@ -125,12 +272,10 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
         a[L.A_THROTTLE] = thr
         return x, a
 
-    scale = np.array([1.0, 1.0, 1.0, 10.0, 10.0, 10.0])
-
     def residual(z: Arr) -> Arr:
         x, a = unpack(z)
         xdot, y = _eval(sim, x, a, env)
-        r = list(xdot[3:6] / 9.81) + list(xdot[9:12] * scale[3:])
+        r = list(xdot[3:6] / 9.81) + list(xdot[9:12] * _MOMENT_SCALE)
         r.append((y[L.Y_AIRSPEED_MPS] - airspeed_mps) / airspeed_mps)
         if technique == 'wing_low':
             r.append(z[2])
@@ -138,19 +283,28 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
             r.append(y[L.Y_BETA_RAD])
         return np.array(r)
 
-    # initial guess: ground speed from the headwind, heading into the wind for the crab
-    head = wind[0]
-    vg0 = max(airspeed_mps - head, 1.0)
+    # initial guess: the air velocity (ground velocity minus wind) of the airspeed with the
+    # ground track along the runway, and for the crab the heading along it
+    along = math.sqrt(max(airspeed_mps ** 2 - wind[1] ** 2, 0.25 * airspeed_mps ** 2))
+    vg0 = max(wind[0] + along, 1.0)
     psi0 = 0.0
     if technique == 'crab':
-        psi0 = math.asin(max(-0.9, min(0.9, wind[1] / airspeed_mps)))
+        psi0 = math.atan2(-wind[1], vg0 - wind[0])
     z0 = np.array([0.05 + gamma_rad, 0.0, psi0, vg0, -0.05, 0.0, 0.0, 0.5])
     lo = np.array([-0.5, -1.2, -1.2, 0.1, -1.0, -1.0, -1.0, -0.5])
     hi = np.array([0.6, 1.2, 1.2, 3.0 * airspeed_mps + 50.0, 1.0, 1.0, 1.0, 1.5])
-    sol = least_squares(residual, z0, bounds=(lo, hi), xtol=1e-14, ftol=1e-14, gtol=1e-14,
-                        max_nfev=2000)
-    res = float(np.max(np.abs(sol.fun)))
-    x, a = unpack(sol.x)
+    # the compiled Newton first (a fraction of a millisecond); the bounded least-squares
+    # solver where it stalls
+    z = z0.copy()
+    base_x, _ = unpack(np.zeros(N_Z))
+    res = _newton_flight(z, lo, hi, base_x, act, env, sim.p, sim.aero_arrays, gamma_rad,
+                         airspeed_mps, technique == 'wing_low', 1e-12, 50, np.zeros_like(sim.y))
+    if not res <= 1e-12:
+        sol = least_squares(residual, z0, bounds=(lo, hi), xtol=1e-14, ftol=1e-14,
+                            gtol=1e-14, max_nfev=2000)
+        z = sol.x
+        res = float(np.max(np.abs(sol.fun)))
+    x, a = unpack(z)
     if res > 1e-6:
         raise TrimError(f'no trim at {airspeed_mps:.1f} m/s, gamma {math.degrees(gamma_rad):.1f}'
                         f' deg, flap {math.degrees(flap_rad):.0f} deg (residual {res:.2e})')
@@ -167,7 +321,7 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
         elevator_rad=float(a[L.A_ELEVATOR_RAD]), aileron_rad=float(a[L.A_AILERON_RAD]),
         rudder_rad=float(a[L.A_RUDDER_RAD]), throttle=float(a[L.A_THROTTLE]),
         flap_rad=flap_rad, airspeed_mps=float(y[L.Y_AIRSPEED_MPS]),
-        ground_speed_mps=float(sol.x[3]), gamma_rad=gamma_rad, residual=res, x=x, act=a)
+        ground_speed_mps=float(z[3]), gamma_rad=gamma_rad, residual=float(res), x=x, act=a)
 
 
 def trim_on_ground(ac: Aircraft, opt: ModelOptions, *, act: Arr | None = None,

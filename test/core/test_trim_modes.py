@@ -259,3 +259,35 @@ def test_cli_trim_json(capsys: pytest.CaptureFixture[str], navion: Aircraft) -> 
     # a descent at -1 deg: pitch = alpha + gamma in calm wings-level flight
     assert out['theta_rad'] == pytest.approx(out['alpha_rad'] + math.radians(-1.0), abs=1e-9)
     assert 0.0 < out['throttle'] < 1.0
+
+
+# --- the compiled solver -----------------------------------------------------------------------
+
+@pytest.mark.parametrize(('technique', 'crosswind_mps'),
+                         [('wing_low', 0.0), ('wing_low', 8.0), ('wing_low', 11.0),
+                          ('crab', 8.0), ('crab', 15.0)])
+def test_compiled_newton_trim_equals_the_least_squares_trim(
+        navion: Aircraft, technique: str, crosswind_mps: float,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The compiled Newton and the bounded least-squares solver (its fallback) find the same
+    trim, the Newton without falling back (wing low to 11 m/s crosswind from the left, past
+    which the slip needs more rudder than there is; crab to 15 m/s)."""
+    from terminal_sim_ros.core import trim as T
+    kw = dict(airspeed_mps=33.0, gamma_rad=math.radians(-3.0), height_m=30.0,
+              flap_rad=math.radians(30.0), wind_rwy_mps=(0.0, crosswind_mps, 0.0),
+              technique=technique)
+    calls = []
+    newton = T._newton_flight
+
+    def counted(*args: object) -> float:
+        res = newton(*args)
+        calls.append(res)
+        return res
+
+    monkeypatch.setattr(T, '_newton_flight', counted)
+    fast = trim_flight(navion, ModelOptions(), **kw)
+    assert calls and calls[0] <= 1e-12 and fast.residual <= 1e-12
+    monkeypatch.setattr(T, '_newton_flight', lambda *args: math.inf)
+    slow = trim_flight(navion, ModelOptions(), **kw)
+    np.testing.assert_allclose(fast.x, slow.x, rtol=0.0, atol=1e-9)
+    np.testing.assert_allclose(fast.act, slow.act, rtol=0.0, atol=1e-9)
