@@ -9,6 +9,7 @@ function one step at a time.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -139,9 +140,36 @@ def make_simulation(scn: Scenario, dt_s: float | None = None) -> tuple[Simulatio
     return sim, tr
 
 
+_SCRATCH = threading.local()
+
+
+def _history_rows(rows: int, cols: int) -> Arr:
+    """A ``rows`` x ``cols`` buffer for the compiled loop's history rows, reused from run to
+    run in this thread (a sweep runs thousands of landings a process: a fresh buffer of a
+    90 s run at 200 Hz is 20 MB of page faults each time). Rows the loop has not written
+    hold whatever an earlier run left; callers copy what they keep before the next run."""
+    buf = getattr(_SCRATCH, 'hist', None)
+    if buf is None or buf.shape[0] < rows or buf.shape[1] != cols:
+        buf = np.empty((max(rows, buf.shape[0] if buf is not None else 0), cols))
+        _SCRATCH.hist = buf
+    return buf[:rows]
+
+
 def run_scenario(scn: Scenario, dt_s: float | None = None,
                  duration_s: float | None = None) -> RunResult:
     """Run a scenario offline and summarize it."""
+    return _run(scn, dt_s, duration_s, keep_history=True)
+
+
+def run_summary(scn: Scenario, dt_s: float | None = None,
+                duration_s: float | None = None) -> dict[str, Any]:
+    """Run a scenario offline and return only its summary (what a sweep case keeps): the
+    same run and summary as :func:`run_scenario`, without copying the history out."""
+    return _run(scn, dt_s, duration_s, keep_history=False).summary
+
+
+def _run(scn: Scenario, dt_s: float | None, duration_s: float | None, *,
+         keep_history: bool) -> RunResult:
     sim, tr = make_simulation(scn, dt_s)
     dt = sim.dt_s
     try:
@@ -153,7 +181,7 @@ def run_scenario(scn: Scenario, dt_s: float | None = None,
     wparams = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
     wstate = init_wind_state(scn.wind)
     wout = np.zeros(OUT_SIZE)
-    hist = np.zeros((n_steps + 1, sim.history_width() + L.N_ACT))
+    hist = _history_rows(n_steps + 1, sim.history_width() + L.N_ACT)
     pilot_on, pparams, pstate = pilot_arrays(scn, sim, tr)
     mode_events = np.zeros((256, 2))
     _warm_up(sim, hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events,
@@ -169,8 +197,9 @@ def run_scenario(scn: Scenario, dt_s: float | None = None,
         raise NumericalError(f'{scn.name}: the state became NaN at step {-taken - 1}')
     sim.n_events = n_ev
     sim.time_s += taken * dt
-    h = sim.history_from(hist[:taken + 1, :-L.N_ACT], 0, wall, taken)
-    h.extra['cmd'] = hist[:taken + 1, -L.N_ACT:].copy()
+    h = sim.history_from(hist[:taken + 1, :-L.N_ACT], 0, wall, taken, copy=keep_history)
+    cmd = hist[:taken + 1, -L.N_ACT:]
+    h.extra['cmd'] = cmd.copy() if keep_history else cmd
     summary = summarize(h, dt)
     if pilot_on:
         summary['pilot_modes'] = [{'time_s': float(mode_events[i, 0]),

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -120,6 +121,11 @@ class PackedAero:
         Two arrays rather than one per block: a compiled call pays for every array it
         passes, and the model is called several times a step.
         """
+        af, ai = self._arrays
+        return af.copy(), ai.copy()
+
+    @cached_property
+    def _arrays(self) -> AeroArrays:
         return pack_aero_arrays(self.meta, self.bp, self.vals, self.tabax, self.axmeta,
                                 self.term_coef, self.term_mult)
 

@@ -219,6 +219,27 @@ def _vec(a: Arr, i: int) -> Vec3:
     return (float(a[i]), float(a[i + 1]), float(a[i + 2]))
 
 
+_PACKED: dict[tuple[int, int], tuple[object, object, PackedAero]] = {}
+
+
+def packed_aero_of(aircraft: Aircraft) -> PackedAero:
+    """The aero database and propeller of ``aircraft`` packed for the hot path, once per
+    database and engine object (a sweep builds a simulation per case, and twice per case
+    with the trim, from the same loaded database). The packed arrays are shared: the hot
+    path only reads them."""
+    db, engine = aircraft.aero, aircraft.engine
+    key = (id(db), id(engine))
+    hit = _PACKED.get(key)
+    if hit is not None and hit[0] is db and hit[1] is engine:
+        return hit[2]
+    extra = (propeller_table(engine),) if engine is not None else ()
+    packed = pack_aero(db, extra)
+    if len(_PACKED) >= 16:
+        _PACKED.clear()
+    _PACKED[key] = (db, engine, packed)     # holding the objects keeps their ids unique
+    return packed
+
+
 class Simulation:
     """State, time and the compiled model of one airplane.
 
@@ -240,8 +261,7 @@ class Simulation:
         self.options = options
         self.dt_s = float(dt_s)
         self.p = pack_params(aircraft, options)
-        extra = (propeller_table(aircraft.engine),) if aircraft.engine is not None else ()
-        self.packed: PackedAero = pack_aero(aircraft.aero, extra)
+        self.packed: PackedAero = packed_aero_of(aircraft)
         self.n_legs = len(aircraft.legs)
         self.n_points = len(aircraft.points)
         self.leg_names = tuple(leg.name for leg in aircraft.legs)
@@ -307,15 +327,21 @@ class Simulation:
         """Columns of a history row: time, state, actuators, outputs, wind input."""
         return 1 + len(self.x) + L.N_ACT + len(self.y) + L.N_ENV
 
-    def history_from(self, hist: Arr, first_event: int, wall_s: float, steps: int) -> History:
-        """Wrap recorded rows (t, x, act, y, env) into a :class:`History`."""
+    def history_from(self, hist: Arr, first_event: int, wall_s: float, steps: int, *,
+                     copy: bool = True) -> History:
+        """Wrap recorded rows (t, x, act, y, env) into a :class:`History` (``copy=False``:
+        views into ``hist``, valid while it is)."""
         nx = len(self.x)
         ny = len(self.y)
         o = 1 + nx + L.N_ACT
+
+        def part(a: Arr) -> Arr:
+            return a.copy() if copy else a
+
         return History(
-            time_s=hist[:, 0].copy(), x=hist[:, 1:1 + nx].copy(),
-            act=hist[:, 1 + nx:o].copy(), y=hist[:, o:o + ny].copy(),
-            env=hist[:, o + ny:o + ny + L.N_ENV].copy(),
+            time_s=part(hist[:, 0]), x=part(hist[:, 1:1 + nx]),
+            act=part(hist[:, 1 + nx:o]), y=part(hist[:, o:o + ny]),
+            env=part(hist[:, o + ny:o + ny + L.N_ENV]),
             events=self.event_list(first_event), peaks=self.peaks.copy(), wall_s=wall_s,
             steps=steps, leg_names=self.leg_names, point_names=self.point_names)
 

@@ -110,10 +110,10 @@ def _inputs(case: Case) -> Row:
 
 def run_case(case: Case) -> Row:
     """Run one case and return its row; never raises for a failing case."""
-    from terminal_sim_ros.runner import run_scenario
+    from terminal_sim_ros.runner import run_summary
     try:
-        result = run_scenario(case_scenario(base_scenario(case['base_scenario']), case))
-        row = summary_row(case, result.summary)
+        row = summary_row(case, run_summary(case_scenario(base_scenario(case['base_scenario']),
+                                                          case)))
     except TerminalSimError as err:
         return failed_row(case, str(err))
     except Exception as err:  # noqa: BLE001 - any failure is a row, not a lost case

@@ -306,10 +306,10 @@ def _inputs(case: Case) -> Row:
 
 def run_case(case: Case) -> Row:
     """Run one Monte Carlo case and return its row; never raises for a failing case."""
-    from terminal_sim_ros.runner import run_scenario
+    from terminal_sim_ros.runner import run_summary
     try:
-        result = run_scenario(case_scenario(grid.base_scenario(case['base_scenario']), case))
-        row = {**grid.summary_row(case, result.summary, inputs=_inputs(case))}
+        summary = run_summary(case_scenario(grid.base_scenario(case['base_scenario']), case))
+        row = {**grid.summary_row(case, summary, inputs=_inputs(case))}
     except TerminalSimError as err:
         return failed_row(case, str(err))
     except Exception as err:  # noqa: BLE001 - any failure is a row, not a lost case
