@@ -105,9 +105,19 @@ def _strut_rate(p: Arr, o: int, s: float, gas: float, c_axis: float, tire_defl: 
     else:
         lo = drive / slope
         hi = 0.0
-    # start from the linearisation at zero rate (inside the seal-friction band the root is
-    # close to it), then safeguarded Newton
-    x = drive / (cl + ff / eps + c_axis * c_axis * ct)
+    # start from the root with the seal friction taken as a full +-ff (outside its band,
+    # where the strut moves): kh x|x| + b x = drive -+ ff, b = cl + c^2 ct, in the form
+    # that keeps precision for small roots; inside the band (|drive| <= ff) the linearisation
+    # at zero rate. Newton then converges in a step or two instead of a dozen.
+    b = cl + c_axis * c_axis * ct
+    if drive > ff:
+        d = drive - ff
+        x = 2.0 * d / (b + math.sqrt(b * b + 4.0 * kc * d))
+    elif drive < -ff:
+        d = -drive - ff
+        x = -2.0 * d / (b + math.sqrt(b * b + 4.0 * kr * d))
+    else:
+        x = drive / (b + ff / eps)
     if x <= lo or x >= hi:
         x = 0.5 * (lo + hi)
     for _ in range(40):

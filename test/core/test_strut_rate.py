@@ -1,0 +1,49 @@
+"""The massless-wheel strut's stroke rate solves its force balance, in and out of the seal
+friction band, compressing and extending (model._strut_rate)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core.aircraft import ModelOptions, load_aircraft, pack_params
+from terminal_sim_ros.core.model import _gas_force, _strut_rate
+
+
+def _balance(p: np.ndarray, o: int, s: float, gas: float, c: float, defl: float,
+             pen_rate: float, x: float) -> tuple[float, float]:
+    """Residual of the balance at rate x, and its scale (the largest force in it)."""
+    kh = p[o + L.LP_KH_COMPRESSION] if x > 0.0 else p[o + L.LP_KH_REBOUND]
+    eps = p[o + L.LP_FRICTION_SPEED_MPS]
+    ff = p[o + L.LP_SEAL_FRICTION] * gas
+    ct = p[o + L.LP_TIRE_C]
+    f_tire = max(0.0, p[o + L.LP_TIRE_K] * defl + ct * (pen_rate - c * x))
+    terms = (gas, kh * x * abs(x), p[o + L.LP_DAMPING_LINEAR] * x,
+             ff * x / math.sqrt(x * x + eps * eps), -c * f_tire)
+    return sum(terms), max(abs(t) for t in terms)
+
+
+@pytest.mark.parametrize('leg', ['nose', 'left'])
+def test_stroke_rate_solves_the_force_balance(leg: str) -> None:
+    ac = load_aircraft('navion')
+    p = pack_params(ac, ModelOptions())
+    i = [g.name for g in ac.legs].index(leg)
+    o = L.P_LEG0 + L.NP_LEG * i
+    stroke = p[o + L.LP_STROKE_M]
+    solved = 0
+    for s in np.linspace(0.05, 0.95, 5) * stroke:
+        gas = _gas_force(p, o, s)[0]
+        for defl in (0.002, 0.01, 0.03, 0.06):
+            # pen_rate from hard compression to fast extension, and around the friction band
+            for pen_rate in (-3.0, -0.5, -0.05, -0.003, 0.0, 0.002, 0.02, 0.3, 2.0, 4.0):
+                x, f_n = _strut_rate(p, o, s, gas, 1.0, defl, pen_rate)
+                if x == 0.0:
+                    continue
+                res, scale = _balance(p, o, s, gas, 1.0, defl, pen_rate, x)
+                assert abs(res) <= 1e-6 * scale, (s, defl, pen_rate, x, res)
+                assert f_n >= 0.0
+                solved += 1
+    assert solved > 100
