@@ -260,7 +260,9 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
     # Sub-steps where the gear is fast: (a) a tire or hard point can reach the runway
     # within the step, or a strut is moving (the oleo/tire mode has a time constant of a
     # few ms), limited to the contact sub-step; (b) rolling, the tire relaxation rate
-    # |v| / sigma, kept below 0.5 per sub-step. Parked or slow, one RK4 step suffices.
+    # |v| / sigma, kept below 1 per sub-step (RK4 is stable to 2.8; at 200 Hz the crosswind
+    # landing's peak gear loads stay within 0.7 % of the 1000 Hz run, test_landing.py).
+    # Parked or slow, one RK4 step suffices.
     # The rates come from the outputs of the previous step (y on entry).
     margin = 0.05 + 2.0 * abs(vz) * dt
     fast = False
@@ -284,7 +286,7 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
     if fast and h_max > 0.0 and dt > h_max:
         n_sub = int(math.ceil(dt / h_max - 1e-9))
     if rolling:
-        n_roll = int(math.ceil(dt * y[L.Y_GROUND_SPEED_MPS] / (0.5 * sigma_min) - 1e-9))
+        n_roll = int(math.ceil(dt * y[L.Y_GROUND_SPEED_MPS] / sigma_min - 1e-9))
         if n_roll > n_sub:
             n_sub = n_roll
     if n_sub > 64:

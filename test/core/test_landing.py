@@ -210,3 +210,21 @@ def test_cli_bad_scenario_file_exits_2_naming_file_and_key(
     assert captured.out == ''
     assert captured.err.count('\n') == 1
     assert str(path) in captured.err and key in captured.err
+
+
+def test_crosswind_rollout_loads_at_200_hz_are_those_of_1000_hz() -> None:
+    """The tire relaxation sets the sub-steps while rolling (|v| / sigma up to 1 per
+    sub-step): every leg's peak vertical, lateral and longitudinal load of the crosswind
+    landing at 200 Hz is within 1 % of the 1000 Hz run, the rollout within 0.5 m.
+
+    Measured: nose lateral -0.66 % (489.9 N against 493.1 N), every other peak within
+    0.1 %, rollout 266.60 m against 266.65 m.
+    """
+    from terminal_sim_ros.runner import run_summary
+    from terminal_sim_ros.scenario import load_scenario
+    scn = load_scenario('crosswind_8mps')
+    coarse, fine = run_summary(scn), run_summary(scn, dt_s=0.001)
+    for leg, peaks in fine['gear'].items():
+        for key in ('max_vertical_n', 'max_lateral_n', 'max_longitudinal_n'):
+            assert coarse['gear'][leg][key] == pytest.approx(peaks[key], rel=0.01), (leg, key)
+    assert coarse['rollout_distance_m'] == pytest.approx(fine['rollout_distance_m'], abs=0.5)
