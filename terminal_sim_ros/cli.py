@@ -178,7 +178,8 @@ def _workers(value: str) -> int:
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from terminal_sim_ros.study import load_sweep, run_sweep
     spec = load_sweep(args.spec)
-    res = run_sweep(spec, args.out, scheduler=args.scheduler, workers=args.workers)
+    res = run_sweep(spec, args.out, scheduler=args.scheduler, workers=args.workers,
+                    start_method=args.start_method)
     t = res.table
     ok = t[t['status'] == 'ok']
     print(f'sweep {spec.name}: {len(t)} cases, {len(ok)} ok, {len(t) - len(ok)} failed; '
@@ -273,6 +274,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--workers', type=_workers, default=2, metavar='N',
                    help='worker processes of the local cluster (default 2; 1 runs in this '
                    'process without Dask)')
+    p.add_argument('--start-method', choices=('fork', 'spawn', 'forkserver'), default=None,
+                   help='how the local cluster starts its workers (default: fork where '
+                   'available, the workers inheriting the loaded model; spawn: clean '
+                   'interpreters, about 1 s more)')
     p.add_argument('--out', required=True, metavar='DIR',
                    help='results directory (results.parquet, results.csv; summary.json for a '
                    'Monte Carlo sweep)')

@@ -168,3 +168,22 @@ def test_cli_sweep_errors_are_one_line_exit_2(tmp_path: Path,
                      'tcp://127.0.0.1:9', '--out', str(tmp_path / 'o2')]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith('terminal-sim: error: cannot connect to the Dask scheduler')
+
+
+def test_spawned_workers_give_the_same_table_as_forked_ones(
+        tmp_path: Path, cluster_run: tuple[Path, pd.DataFrame]) -> None:
+    """The default local cluster forks its workers (where it can); spawned ones, clean
+    interpreters, compute the same table."""
+    from terminal_sim_ros.study.runner import default_start_method
+    assert default_start_method() == 'fork'
+    _, table = cluster_run
+    spawned = run_sweep(load_sweep(_spec(tmp_path)), tmp_path / 'out', workers=2,
+                        progress=False, start_method='spawn')
+    pd.testing.assert_frame_equal(spawned.table, table, check_exact=True)
+
+
+def test_an_unknown_start_method_is_a_sweep_error(tmp_path: Path) -> None:
+    from terminal_sim_ros.study.errors import SweepError
+    with pytest.raises(SweepError, match='start method'):
+        run_sweep(load_sweep(_spec(tmp_path)), tmp_path / 'out', workers=2, progress=False,
+                  start_method='thread')
