@@ -7,7 +7,12 @@ faster). Our pilot and wind run once a control period (``crosswind_8mps``: 0.02 
 peer's Python pilot every step.
 
 - ours: a grid sweep file of ``--count`` cases (approach speed 33 m/s, crosswind spread
-  evenly over 0..15 m/s from the left, the ``crosswind_8mps`` autoland to a stop, 2 s hold),
+  evenly over 0..15 m/s from the left, the ``crosswind_8mps`` autoland to a stop). With
+  ``--rollout peer`` (the default) the rollout is flown as the peer's pilot flies it (brakes
+  0.6 at once 1 s after nose-wheel contact, held to the stop, 1 s hold:
+  ``bench/landing_peer_rollout.yaml``), so both sides do the same task; ``--rollout ours``
+  keeps our autoland's rollout (brakes ramped in, eased below 4 m/s, 2 s hold), about 7 s
+  longer on the ground per landing,
   run by the study runner as ``terminal-sim sweep`` runs it (:func:`run_sweep`: results
   table written as cases finish), two ways:
 
@@ -31,8 +36,8 @@ Then, once: the 1,000-landing Monte Carlo as a user runs it, ``terminal-sim swee
 config/sweeps/monte_carlo.yaml --workers 2 --out DIR`` in a subprocess (wall time of the
 whole command).
 
-Usage: ``python bench/bench_sweep.py [--count 100] [--reps 3] [--no-monte-carlo]
-[--json FILE]``.
+Usage: ``python bench/bench_sweep.py [--count 100] [--reps 3] [--rollout peer|ours]
+[--no-monte-carlo] [--json FILE]``.
 """
 
 from __future__ import annotations
@@ -62,12 +67,14 @@ RATE_HZ = 200.0
 APPROACH_SPEED_MPS = 33.0
 CROSSWIND_MAX_MPS = 15.0
 REPO = Path(__file__).resolve().parent.parent
+BASES = {'peer': str(Path(__file__).resolve().parent / 'landing_peer_rollout.yaml'),
+         'ours': 'crosswind_8mps'}
 
 SPEC = """\
 schema_version: 1
 name: bench_sweep
 description: {count} crosswind landings to a stop, 33 m/s, crosswind 0..15 m/s from the left
-base_scenario: crosswind_8mps
+base_scenario: {base}
 start_technique: crab
 wind: {{from_relative_deg: -90.0}}
 grid:
@@ -83,10 +90,10 @@ def crosswinds(count: int) -> list[float]:
     return [round(CROSSWIND_MAX_MPS * i / (count - 1), 4) for i in range(count)]
 
 
-def write_spec(directory: Path, count: int) -> Path:
-    """The benchmark's sweep file in ``directory``."""
+def write_spec(directory: Path, count: int, rollout: str = 'peer') -> Path:
+    """The benchmark's sweep file in ``directory`` (``rollout``: a key of :data:`BASES`)."""
     path = directory / 'bench_sweep.yaml'
-    path.write_text(SPEC.format(count=count, speed=APPROACH_SPEED_MPS,
+    path.write_text(SPEC.format(count=count, speed=APPROACH_SPEED_MPS, base=BASES[rollout],
                                 crosswinds=', '.join(f'{w:g}' for w in crosswinds(count))),
                     encoding='utf-8')
     return path
@@ -151,7 +158,7 @@ def jsbsim_batch(count: int, processes: int) -> dict[str, Any]:
 def per_landing_profile(spec_path: Path, count: int) -> dict[str, Any]:
     """Where a landing's time goes in one process: set-up (trim, arrays), compiled loop,
     summary; over every case of the sweep (this process warm)."""
-    from terminal_sim_ros.runner import run_scenario
+    from terminal_sim_ros.runner import run_summary
     spec = load_sweep(spec_path)
     cases = expand(spec)  # type: ignore[arg-type]
     base = base_scenario(cases[0]['base_scenario'])
@@ -159,11 +166,11 @@ def per_landing_profile(spec_path: Path, count: int) -> dict[str, Any]:
     steps = 0
     for case in cases:
         t0 = time.perf_counter()
-        r = run_scenario(case_scenario(base, case))
+        s = run_summary(case_scenario(base, case))
         total += time.perf_counter() - t0
-        loop += r.summary['wall_s']
-        sim_s += r.summary['sim_time_s']
-        steps += r.summary['steps']
+        loop += s['wall_s']
+        sim_s += s['sim_time_s']
+        steps += s['steps']
     return {'total_s': total, 'loop_s': loop, 'sim_s': sim_s, 'steps': steps, 'count': count}
 
 
@@ -202,6 +209,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--reps', type=int, default=3, help='repetitions per figure (3)')
     ap.add_argument('--workers', type=int, nargs='+', default=[1, 2],
                     help='Dask workers / JSBSim processes (1 2)')
+    ap.add_argument('--rollout', choices=sorted(BASES), default='peer',
+                    help="peer: the rollout flown as the peer's pilot flies it (default); "
+                         'ours: our autoland as shipped')
     ap.add_argument('--no-monte-carlo', action='store_true',
                     help='skip the 1,000-landing Monte Carlo')
     ap.add_argument('--json', default=None, help='also write every figure to this file')
@@ -211,14 +221,16 @@ def main(argv: list[str] | None = None) -> int:
     # tables are checked case by case instead (every case ok and stopped, every rep)
     logging.getLogger('distributed').setLevel(logging.CRITICAL)
     print(f'# sweep throughput, {count} landings to a stop at {RATE_HZ:.0f} Hz, {reps} reps, '
-          f'{os.cpu_count()} CPUs, load average before {os.getloadavg()[0]:.2f}')
+          f'rollout {args.rollout}, {os.cpu_count()} CPUs, load average before '
+          f'{os.getloadavg()[0]:.2f}')
     report: dict[str, Any] = {'count': count, 'rate_hz': RATE_HZ, 'reps': reps,
+                              'rollout': args.rollout,
                               'loadavg_before': os.getloadavg()[0]}
     with tempfile.TemporaryDirectory(prefix='bench_sweep_') as tmp:
         work = Path(tmp)
-        spec_path = write_spec(work, count)
+        spec_path = write_spec(work, count, args.rollout)
         # warm this process (imports, numba cache) and the JSBSim module outside the timing
-        run_sweep(load_sweep(write_spec(Path(tempfile.mkdtemp(dir=work)), 2)),
+        run_sweep(load_sweep(write_spec(Path(tempfile.mkdtemp(dir=work)), 2, args.rollout)),
                   work / 'warm', workers=1, progress=False)
         jsbsim_peer.landing_batch(1, RATE_HZ, 1)
 
