@@ -89,6 +89,15 @@ class Approach:
     lateral_frequency_radps: float = 0.35  # centerline loop natural frequency
     lateral_damping: float = 0.9
     max_lateral_accel_mps2: float = 2.5
+    # gust additive (FAA-H-8083-3C, ch. 9, "Turbulent air approach and landing": add one
+    # half of the gust factor): the pilot's estimate of the airspeed's standard deviation,
+    # sigma_V, over gust_filter_s, times gust_additive (a Gaussian gust's peak is about
+    # 2 sigma, half of it sigma), less gust_deadband_mps, at most gust_additive_max_mps,
+    # added to the approach and threshold speeds and to the flare's float speed
+    gust_additive: float = 1.0
+    gust_additive_max_mps: float = 5.0
+    gust_deadband_mps: float = 0.5
+    gust_filter_s: float = 5.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -256,6 +265,13 @@ def _load_approach(sec: Section) -> Approach:
         lateral_damping=sec.get_float('lateral_damping', d.lateral_damping, positive=True),
         max_lateral_accel_mps2=sec.get_float('max_lateral_accel_mps2',
                                              d.max_lateral_accel_mps2, positive=True),
+        gust_additive=sec.get_float('gust_additive', d.gust_additive, min_value=0.0,
+                                    max_value=3.0),
+        gust_additive_max_mps=sec.get_float('gust_additive_max_mps', d.gust_additive_max_mps,
+                                            min_value=0.0, max_value=15.0),
+        gust_deadband_mps=sec.get_float('gust_deadband_mps', d.gust_deadband_mps,
+                                        min_value=0.0),
+        gust_filter_s=sec.get_float('gust_filter_s', d.gust_filter_s, positive=True),
     )
     if a.speed_reduction_end_m >= a.speed_reduction_start_m:
         raise sec.error('speed_reduction_end_m', 'must be below speed_reduction_start_m')
@@ -597,6 +613,10 @@ def pack_pilot(cfg: PilotConfig, scn: Scenario, sim: Simulation, tr: TrimResult 
     pp[P.PP_K_Y] = a.lateral_frequency_radps ** 2
     pp[P.PP_K_YDOT] = 2.0 * a.lateral_damping * a.lateral_frequency_radps
     pp[P.PP_A_LAT_MAX] = a.max_lateral_accel_mps2
+    pp[P.PP_GUST_K] = a.gust_additive
+    pp[P.PP_GUST_MAX] = a.gust_additive_max_mps
+    pp[P.PP_GUST_DEADBAND] = a.gust_deadband_mps
+    pp[P.PP_TAU_GUST] = a.gust_filter_s
 
     c = cfg.crosswind
     pp[P.PP_BETA_MAX] = c.max_sideslip_rad

@@ -374,6 +374,19 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
         ps[P.PS_BRAKE] = 0.0
         ps[P.PS_ABORTED] = 0.0
         ps[P.PS_T_NOSE] = -1.0
+        ps[P.PS_V_MEAN] = airspeed
+        ps[P.PS_V_VAR] = 0.0
+        ps[P.PS_GUST_ADD] = 0.0
+
+    # the gust additive: sigma of the airspeed about its low-passed mean; it follows the
+    # estimate on the approach and holds from the flare entry on
+    v_mean = _lowpass(ps, P.PS_V_MEAN, airspeed, dt, pp[P.PP_TAU_GUST])
+    dv = airspeed - v_mean
+    sigma_v = math.sqrt(max(_lowpass(ps, P.PS_V_VAR, dv * dv, dt, pp[P.PP_TAU_GUST]), 0.0))
+    if mode == MODE_APPROACH:
+        ps[P.PS_GUST_ADD] = _clip(pp[P.PP_GUST_K] * (sigma_v - pp[P.PP_GUST_DEADBAND]), 0.0,
+                                  pp[P.PP_GUST_MAX])
+    gust_add = ps[P.PS_GUST_ADD]
 
     wxf = _lowpass(ps, P.PS_WIND_X, wind_x, dt, pp[P.PP_TAU_WIND])
     wyf = _lowpass(ps, P.PS_WIND_Y, wind_y, dt, pp[P.PP_TAU_WIND])
@@ -520,6 +533,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
                 f = _clip((h_main - pp[P.PP_H_SPEED_LOW])
                           / (pp[P.PP_H_SPEED_HIGH] - pp[P.PP_H_SPEED_LOW]), 0.0, 1.0)
                 v_cmd = pp[P.PP_V_THRESHOLD] + f * (v_cmd - pp[P.PP_V_THRESHOLD])
+            v_cmd += gust_add
             e_v = v_cmd - airspeed
             di = pp[P.PP_KI_SPEED] * e_v * dt
             thr = ps[P.PS_I_THR] + pp[P.PP_K_SPEED] * e_v \
@@ -528,7 +542,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
                 ps[P.PS_I_THR] = _clip(ps[P.PS_I_THR] + di, 0.0, 1.0)
             cmd[L.A_THROTTLE] = _clip(thr, 0.0, 1.0)
         elif mode == MODE_FLARE or mode == MODE_DECRAB:
-            k = _clip((airspeed - pp[P.PP_V_FLOAT]) / pp[P.PP_DV_FLOAT], 0.0, 1.0)
+            k = _clip((airspeed - pp[P.PP_V_FLOAT] - gust_add) / pp[P.PP_DV_FLOAT], 0.0, 1.0)
             hdot_cmd = -(h_main - k * pp[P.PP_H_FLOAT]) / pp[P.PP_TAU_FLARE] \
                 - (1.0 - k) * pp[P.PP_SINK_TD]
             gamma_cmd = math.atan2(hdot_cmd, vgc)

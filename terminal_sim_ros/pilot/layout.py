@@ -130,7 +130,11 @@ PP_H_SPEED_HIGH = 100     # main-wheel heights over which the reduction happens
 PP_H_SPEED_LOW = 101
 PP_KNY_BETA = 102         # lateral load factor per rad of steady sideslip per Pa of q
 PP_T_BANK_HOLD = 103      # the bank is held this long after the first main touches
-N_PP = 104
+PP_GUST_K = 104           # gust additive per m/s of airspeed standard deviation
+PP_GUST_MAX = 105         # largest gust additive (m/s)
+PP_GUST_DEADBAND = 106    # standard deviation below which nothing is added (m/s)
+PP_TAU_GUST = 107         # time constant of the airspeed mean and variance estimates (s)
+N_PP = 108
 
 # --- pilot state ps -----------------------------------------------------------------------
 PS_MODE = 0
@@ -160,4 +164,7 @@ PS_LAST_PHI_CMD = 23      # last bank command in the air (for logs)
 PS_I_AIL = 24             # bank-loop integrator (aileron, rad)
 PS_H_FLARE = 25           # main-wheel height at the flare entry
 PS_THR_FLARE = 26         # throttle at the flare entry
-N_PS = 27
+PS_V_MEAN = 27            # airspeed low-passed over the gust filter time (m/s)
+PS_V_VAR = 28             # low-passed squared deviation from it (m^2/s^2)
+PS_GUST_ADD = 29          # the gust additive now (held from the flare entry)
+N_PS = 30

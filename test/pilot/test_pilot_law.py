@@ -67,3 +67,39 @@ def test_runs_are_deterministic() -> None:
     np.testing.assert_array_equal(a.history.x, b.history.x)
     np.testing.assert_array_equal(a.history.act, b.history.act)
     assert a.summary['pilot_modes'] == b.summary['pilot_modes']
+
+
+def _with_gust_additive(name: str, k: float):  # type: ignore[no-untyped-def]
+    from dataclasses import replace
+
+    from terminal_sim_ros.scenario import load_scenario
+    scn = load_scenario(name)
+    pilot = scn.pilot
+    return replace(scn, pilot=replace(pilot, approach=replace(pilot.approach,  # type: ignore
+                                                             gust_additive=k)))
+
+
+def test_gust_additive_changes_nothing_in_steady_wind() -> None:
+    """Below the dead band (steady crosswind, no turbulence) the landing is the same run."""
+    on, off = (run_scenario(_with_gust_additive('crosswind_8mps', k)) for k in (1.0, 0.0))
+    np.testing.assert_array_equal(on.history.x, off.history.x)
+
+
+def test_gust_additive_flies_a_faster_approach_in_turbulence() -> None:
+    """In moderate turbulence the pilot adds its airspeed sigma (less the 0.5 m/s dead band)
+    to the approach speed target; the throttle loop follows it in part: the mean airspeed
+    over the 8 s before the flare rises by 0.3 to 1.5 times that additive (measured: 0.51 m/s
+    for sigma 1.40 m/s, 0.57 of the additive; without any additive the rise is 0)."""
+    on, off = (run_scenario(_with_gust_additive('turbulent_landing', k)) for k in (1.0, 0.0))
+
+    def before_flare(r):  # type: ignore[no-untyped-def]
+        t_flare = next(m['time_s'] for m in r.summary['pilot_modes'] if m['mode'] == 'flare')
+        t = r.history.time_s
+        sel = (t > t_flare - 8.0) & (t < t_flare)
+        v = r.history.y[sel, L.Y_AIRSPEED_MPS]
+        return float(v.mean()), float(v.std())
+
+    (v_on, sigma), (v_off, _) = before_flare(on), before_flare(off)
+    expected = sigma - 0.5
+    assert expected > 0.3
+    assert 0.3 * expected <= v_on - v_off <= 1.5 * expected
