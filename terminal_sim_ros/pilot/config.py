@@ -136,6 +136,11 @@ class Flare:
     min_pitch_rad: float = 0.5 * DEG       # mains first
     max_pitch_rad: float = 11.0 * DEG      # below the tail-strike attitude
     throttle_rate_per_s: float = 0.3       # the fastest the throttle closes
+    # a bounce (every wheel off the ground for bounce_time_s, the mains bounce_height_m up)
+    # after the touchdown goes back to the flare: landing attitude held, not derotated in
+    # the air (FAA-H-8083-3C, ch. 9, "Bouncing during touchdown"); negative time: never
+    bounce_time_s: float = 0.25
+    bounce_height_m: float = 0.3
 
 
 @dataclass(frozen=True, slots=True)
@@ -166,6 +171,9 @@ class Rollout:
     brake_taper_speed_mps: float = 4.0         # brakes ease below it, to a quarter at rest
     differential_brake_per_rad: float = 3.0    # brake split per rad of heading change wanted
     stop_speed_mps: float = 0.1
+    # flaps up this long after nose-wheel contact, to put the weight on the wheels
+    # (FAA-H-8083-3C, ch. 9, crosswind after-landing roll); negative: leave them down
+    flap_retract_delay_s: float = -1.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -316,6 +324,8 @@ def _load_flare(sec: Section) -> Flare:
                            max_value=25.0),
         throttle_rate_per_s=sec.get_float('throttle_rate_per_s', d.throttle_rate_per_s,
                                           positive=True),
+        bounce_time_s=sec.get_float('bounce_time_s', d.bounce_time_s, min_value=-1.0),
+        bounce_height_m=sec.get_float('bounce_height_m', d.bounce_height_m, min_value=0.0),
     )
     if f.min_height_m > f.max_height_m:
         raise sec.error('max_height_m', 'must be >= min_height_m')
@@ -362,6 +372,8 @@ def _load_rollout(sec: Section) -> Rollout:
                                                  d.differential_brake_per_rad,
                                                  min_value=0.0),
         stop_speed_mps=sec.get_float('stop_speed_mps', d.stop_speed_mps, positive=True),
+        flap_retract_delay_s=sec.get_float('flap_retract_delay_s', d.flap_retract_delay_s,
+                                           min_value=-1.0),
     )
     sec.done()
     return r
@@ -637,6 +649,8 @@ def pack_pilot(cfg: PilotConfig, scn: Scenario, sim: Simulation, tr: TrimResult 
     pp[P.PP_THETA_FLARE_MIN] = f.min_pitch_rad
     pp[P.PP_THETA_FLARE_MAX] = f.max_pitch_rad
     pp[P.PP_THR_RATE_FLARE] = f.throttle_rate_per_s
+    pp[P.PP_T_BOUNCE] = f.bounce_time_s
+    pp[P.PP_H_BOUNCE] = f.bounce_height_m
 
     r = cfg.rollout
     pp[P.PP_PHI_RELEASE_RATE] = r.bank_release_rate_radps
@@ -657,6 +671,7 @@ def pack_pilot(cfg: PilotConfig, scn: Scenario, sim: Simulation, tr: TrimResult 
     pp[P.PP_V_BRAKE_TAPER] = r.brake_taper_speed_mps
     pp[P.PP_K_DIFF_BRAKE] = r.differential_brake_per_rad
     pp[P.PP_V_STOP] = r.stop_speed_mps
+    pp[P.PP_FLAP_RETRACT_DELAY] = r.flap_retract_delay_s
 
     k = cfg.takeoff
     pp[P.PP_THR_TO] = k.throttle

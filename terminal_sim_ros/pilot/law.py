@@ -124,6 +124,17 @@ def _lowpass(ps: Arr, i: int, v: float, dt: float, tau: float) -> float:
 
 
 @njit(cache=True, error_model='numpy', inline='always')
+def _bounced(pp: Arr, ps: Arr, t: float, any_wheel: bool, h_main: float) -> bool:
+    """Whether the airplane is off the ground again after a touchdown: no wheel down for
+    ``PP_T_BOUNCE`` with the mains ``PP_H_BOUNCE`` up (updates the last-contact time)."""
+    if any_wheel:
+        ps[P.PS_T_CONTACT] = t
+        return False
+    return (pp[P.PP_T_BOUNCE] >= 0.0 and t - ps[P.PS_T_CONTACT] >= pp[P.PP_T_BOUNCE]
+            and h_main >= pp[P.PP_H_BOUNCE])
+
+
+@njit(cache=True, error_model='numpy', inline='always')
 def _enter(ps: Arr, mode: int, t: float) -> int:
     ps[P.PS_MODE] = mode
     ps[P.PS_T_MODE] = t
@@ -136,6 +147,7 @@ def _enter_touchdown(ps: Arr, t: float, theta: float, phi: float) -> int:
     ps[P.PS_THETA_CMD] = theta
     ps[P.PS_PHI_CMD] = phi
     ps[P.PS_I_Y] = 0.0
+    ps[P.PS_T_CONTACT] = t
     return _enter(ps, MODE_TOUCHDOWN, t)
 
 
@@ -464,6 +476,13 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             mode = _enter_touchdown(ps, t, theta, phi)
         elif mode == MODE_FLARE and pp[P.PP_TECHNIQUE] > 0.5 and h_main < pp[P.PP_H_DECRAB]:
             mode = _enter(ps, MODE_DECRAB, t)
+    elif (mode == MODE_TOUCHDOWN or mode == MODE_DEROTATION or mode == MODE_ROLLOUT) \
+            and _bounced(pp, ps, t, any_wheel, h_main):
+        # airborne again: back to the flare from here, power as it is
+        mode = _enter(ps, MODE_FLARE, t)
+        ps[P.PS_THR_CMD] = act[L.A_THROTTLE]
+        ps[P.PS_THR_FLARE] = act[L.A_THROTTLE]
+        ps[P.PS_H_FLARE] = max(h_main, 0.1)
     elif mode == MODE_TOUCHDOWN or mode == MODE_DEROTATION:
         if c_nose and all_main:
             mode = _enter(ps, MODE_ROLLOUT, t)
@@ -600,6 +619,9 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
         cmd[L.A_ELEVATOR_RAD] = ps[P.PS_ELEV_CMD]
         braking = any_main if mode == MODE_ABORT else \
             t - ps[P.PS_T_NOSE] >= pp[P.PP_BRAKE_DELAY]
+        if mode == MODE_ROLLOUT and pp[P.PP_FLAP_RETRACT_DELAY] >= 0.0 \
+                and t - ps[P.PS_T_NOSE] >= pp[P.PP_FLAP_RETRACT_DELAY]:
+            cmd[L.A_FLAP_RAD] = 0.0
         if braking:
             # ease the brakes toward the stop so the airplane does not rock back
             b_max = pp[P.PP_BRAKE_MAX] * _clip(vg / pp[P.PP_V_BRAKE_TAPER], 0.25, 1.0)

@@ -134,7 +134,10 @@ PP_GUST_K = 104           # gust additive per m/s of airspeed standard deviation
 PP_GUST_MAX = 105         # largest gust additive (m/s)
 PP_GUST_DEADBAND = 106    # standard deviation below which nothing is added (m/s)
 PP_TAU_GUST = 107         # time constant of the airspeed mean and variance estimates (s)
-N_PP = 108
+PP_FLAP_RETRACT_DELAY = 108  # flaps up this long after nose-wheel contact (< 0: never)
+PP_T_BOUNCE = 109         # every wheel off this long after a touchdown: a bounce (< 0: never)
+PP_H_BOUNCE = 110         # ... with the mains at least this high (m)
+N_PP = 111
 
 # --- pilot state ps -----------------------------------------------------------------------
 PS_MODE = 0
@@ -167,4 +170,5 @@ PS_THR_FLARE = 26         # throttle at the flare entry
 PS_V_MEAN = 27            # airspeed low-passed over the gust filter time (m/s)
 PS_V_VAR = 28             # low-passed squared deviation from it (m^2/s^2)
 PS_GUST_ADD = 29          # the gust additive now (held from the flare entry)
-N_PS = 30
+PS_T_CONTACT = 30         # last time a wheel touched the ground
+N_PS = 31

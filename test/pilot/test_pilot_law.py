@@ -103,3 +103,43 @@ def test_gust_additive_flies_a_faster_approach_in_turbulence() -> None:
     expected = sigma - 0.5
     assert expected > 0.3
     assert 0.3 * expected <= v_on - v_off <= 1.5 * expected
+
+
+def _mc_case(case_id: str, **flare: float):  # type: ignore[no-untyped-def]
+    from dataclasses import replace
+
+    from terminal_sim_ros.study import grid, load_sweep
+    from terminal_sim_ros.study import monte_carlo as MC
+    case = next(c for c in MC.expand(load_sweep('monte_carlo')) if c['case_id'] == case_id)
+    scn = MC.case_scenario(grid.base_scenario(case['base_scenario']), case)
+    pilot = scn.pilot
+    return replace(scn, pilot=replace(pilot, flare=replace(pilot.flare, **flare)))  # type: ignore
+
+
+def test_a_bounce_goes_back_to_the_flare() -> None:
+    """A Monte Carlo case whose first touchdown bounces in a lateral gust (i0237): without
+    the bounce rule the pilot derotates in the air, hops four times and strikes the right
+    wingtip; with it the pilot flares again, lands, and no wingtip touches the runway."""
+    with_rule = run_scenario(_mc_case('s20240601_i0237'))
+    without = run_scenario(_mc_case('s20240601_i0237', bounce_time_s=-1.0))
+    modes = [m['mode'] for m in with_rule.summary['pilot_modes']]
+    first_td = modes.index('touchdown')
+    assert 'flare' in modes[first_td:]
+    assert 'flare' not in [m['mode'] for m in without.summary['pilot_modes']][first_td:]
+    assert any('wingtip' in s['point'] for s in without.summary['strikes'])
+    assert not any('wingtip' in s['point'] for s in with_rule.summary['strikes'])
+    assert with_rule.summary['stopped']
+
+
+def test_flaps_come_up_on_the_rollout_when_asked() -> None:
+    from dataclasses import replace
+
+    from terminal_sim_ros.scenario import load_scenario
+    scn = load_scenario('crosswind_8mps')
+    pilot = scn.pilot
+    up = replace(scn, pilot=replace(pilot, rollout=replace(  # type: ignore
+        pilot.rollout, flap_retract_delay_s=0.5)))  # type: ignore
+    kept, retracted = run_scenario(scn), run_scenario(up)
+    assert kept.history.act[-1, L.A_FLAP_RAD] > 0.5
+    assert retracted.history.act[-1, L.A_FLAP_RAD] == 0.0
+    assert retracted.summary['rollout_distance_m'] < kept.summary['rollout_distance_m']
