@@ -67,6 +67,9 @@ class Gains:
     reference_airspeed_mps: float = 33.0   # the gains hold at this airspeed (sea level)
     schedule_min: float = 0.4              # bounds of the q_ref / q gain factor
     schedule_max: float = 3.0
+    # angle-of-attack protection in the air: the pitch command never asks for more than
+    # this alpha (the Navion database stalls at about 17.7 deg, flaps up or down)
+    max_alpha_rad: float = 14.0 * DEG
 
 
 @dataclass(frozen=True, slots=True)
@@ -233,6 +236,8 @@ def _load_gains(sec: Section) -> Gains:
                                              d.reference_airspeed_mps, positive=True),
         schedule_min=sec.get_float('schedule_min', d.schedule_min, positive=True),
         schedule_max=sec.get_float('schedule_max', d.schedule_max, positive=True),
+        max_alpha_rad=_deg(sec, 'max_alpha_deg', d.max_alpha_rad, positive=True,
+                           max_value=30.0),
     )
     if g.schedule_min > g.schedule_max:
         raise sec.error('schedule_max', 'must be >= schedule_min')
@@ -592,6 +597,7 @@ def pack_pilot(cfg: PilotConfig, scn: Scenario, sim: Simulation, tr: TrimResult 
     pp[P.PP_Q_REF_PA] = 0.5 * RHO0_KGPM3 * g.reference_airspeed_mps ** 2
     pp[P.PP_SCHED_MIN] = g.schedule_min
     pp[P.PP_SCHED_MAX] = g.schedule_max
+    pp[P.PP_ALPHA_MAX] = g.max_alpha_rad
     pp[P.PP_K_PITCH] = g.pitch_per_rad
     pp[P.PP_K_PITCH_RATE] = g.pitch_rate_s
     pp[P.PP_KI_PITCH] = g.pitch_integral_per_s

@@ -594,6 +594,8 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             ps[P.PS_THR_CMD] = _toward(ps[P.PS_THR_CMD], pp[P.PP_THR_TO],
                                        pp[P.PP_THR_RATE_TO] * dt)
             cmd[L.A_THROTTLE] = ps[P.PS_THR_CMD]
+        # angle-of-attack protection: no more pitch than leaves alpha at its limit
+        theta_cmd = min(theta_cmd, theta + pp[P.PP_ALPHA_MAX] - alpha)
         cmd[L.A_ELEVATOR_RAD] = _pitch_loop(pp, ps, theta_cmd, theta, q, ks, dt)
         return mode
 

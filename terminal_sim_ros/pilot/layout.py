@@ -137,7 +137,8 @@ PP_TAU_GUST = 107         # time constant of the airspeed mean and variance esti
 PP_FLAP_RETRACT_DELAY = 108  # flaps up this long after nose-wheel contact (< 0: never)
 PP_T_BOUNCE = 109         # every wheel off this long after a touchdown: a bounce (< 0: never)
 PP_H_BOUNCE = 110         # ... with the mains at least this high (m)
-N_PP = 111
+PP_ALPHA_MAX = 111        # the most angle of attack a pitch command in the air may ask for
+N_PP = 112
 
 # --- pilot state ps -----------------------------------------------------------------------
 PS_MODE = 0

@@ -143,3 +143,27 @@ def test_flaps_come_up_on_the_rollout_when_asked() -> None:
     assert kept.history.act[-1, L.A_FLAP_RAD] > 0.5
     assert retracted.history.act[-1, L.A_FLAP_RAD] == 0.0
     assert retracted.summary['rollout_distance_m'] < kept.summary['rollout_distance_m']
+
+
+def test_angle_of_attack_protection_keeps_a_gusty_approach_out_of_the_stall() -> None:
+    """Monte Carlo case i0559 loses 11 m/s of airspeed to a gust on the approach. Pulling
+    for the glide path without the protection holds alpha past the stall (17.7 deg in the
+    database) for 2.0 s and the airplane hits the ground 99 m short, sinking 12 m/s; with it
+    the gusts still push alpha past the stall, for 0.7 s, and the airplane lands on the
+    runway at 0.54 m/s."""
+    from dataclasses import replace
+    scn = _mc_case('s20240601_i0559')
+    pilot = scn.pilot
+    unprotected = replace(scn, pilot=replace(pilot, gains=replace(  # type: ignore
+        pilot.gains, max_alpha_rad=np.radians(30.0))))  # type: ignore
+
+    def stalled_s(r):  # type: ignore[no-untyped-def]
+        before = r.history.time_s < r.summary['touchdown']['time_s']
+        return float(np.sum(np.degrees(r.history.y[before, L.Y_ALPHA_RAD]) > 17.7) * r.dt_s)
+
+    on, off = run_scenario(scn), run_scenario(unprotected)
+    assert off.summary['touchdown']['sink_rate_mps'] > 10.0
+    assert off.summary['touchdown']['x_m'] < 0.0
+    assert on.summary['touchdown']['sink_rate_mps'] < 1.0
+    assert on.summary['touchdown']['x_m'] > 0.0
+    assert stalled_s(on) < 0.5 * stalled_s(off)
