@@ -107,8 +107,10 @@ def _strut_rate(p: Arr, o: int, s: float, gas: float, c_axis: float, tire_defl: 
         hi = 0.0
     # start from the root with the seal friction taken as a full +-ff (outside its band,
     # where the strut moves): kh x|x| + b x = drive -+ ff, b = cl + c^2 ct, in the form
-    # that keeps precision for small roots; inside the band (|drive| <= ff) the linearisation
-    # at zero rate. Newton then converges in a step or two instead of a dozen.
+    # that keeps precision for small roots; inside the band (|drive| <= ff) the linear
+    # root at zero rate near its middle, the root of the friction term alone,
+    # ff x / sqrt(x^2 + eps^2) = drive, toward its edges. Newton then converges in a few
+    # steps instead of dozens of bisections.
     b = cl + c_axis * c_axis * ct
     if drive > ff:
         d = drive - ff
@@ -117,7 +119,15 @@ def _strut_rate(p: Arr, o: int, s: float, gas: float, c_axis: float, tire_defl: 
         d = -drive - ff
         x = -2.0 * d / (b + math.sqrt(b * b + 4.0 * kr * d))
     else:
-        x = drive / (b + ff / eps)
+        ratio = drive / ff
+        if abs(ratio) < 0.5:
+            x = drive / (b + ff / eps)        # well inside the band: linear at zero rate
+        else:
+            if ratio > 0.995:
+                ratio = 0.995
+            elif ratio < -0.995:
+                ratio = -0.995
+            x = eps * ratio / math.sqrt(1.0 - ratio * ratio)
     if x <= lo or x >= hi:
         x = 0.5 * (lo + hi)
     for _ in range(40):
