@@ -149,7 +149,7 @@ def _strut_rate(p: Arr, o: int, s: float, gas: float, c_axis: float, tire_defl: 
         xn = x - g / dg
         if xn <= lo or xn >= hi:
             xn = 0.5 * (lo + hi)
-        if abs(xn - x) < 1e-10 + 1e-9 * abs(x):
+        if abs(xn - x) < 1e-8 + 1e-7 * abs(x):
             x = xn
             break
         x = xn
