@@ -11,7 +11,7 @@ peer's Python pilot every step.
   ``--rollout peer`` (the default) the rollout is flown as the peer's pilot flies it (brakes
   0.6 at once 1 s after nose-wheel contact, held to the stop, 1 s hold:
   ``bench/landing_peer_rollout.yaml``), so both sides do the same task; ``--rollout ours``
-  keeps our autoland's rollout (brakes ramped in, eased below 4 m/s, 2 s hold), about 7 s
+  keeps our autoland's rollout (brakes ramped in, eased below 4 m/s, 2 s hold), about 6 s
   longer on the ground per landing,
   run by the study runner as ``terminal-sim sweep`` runs it (:func:`run_sweep`: results
   table written as cases finish), two ways:
