@@ -233,11 +233,11 @@ START_METHODS = ('fork', 'spawn', 'forkserver')
 
 
 def default_start_method() -> str:
-    """How the local cluster starts its worker processes unless told: ``fork`` where the
-    platform has it (the workers inherit this process's imports and loaded compiled model:
-    0.1 s for two workers ready to run, against 1.1 s spawned), else ``spawn``."""
-    import multiprocessing
-    return 'fork' if 'fork' in multiprocessing.get_all_start_methods() else 'spawn'
+    """How the local cluster starts its worker processes unless told: ``fork`` on Linux
+    (the workers inherit this process's imports and loaded compiled model: 0.1 s for two
+    workers ready to run, against 1.1 s spawned), else ``spawn`` (macOS system frameworks
+    are not safe across a fork, Windows has none)."""
+    return 'fork' if sys.platform.startswith('linux') else 'spawn'
 
 
 def local_cluster(workers: int, start_method: str | None = None) -> Any:
