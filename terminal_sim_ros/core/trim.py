@@ -252,36 +252,24 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
     act = np.zeros(L.N_ACT)
     act[L.A_FLAP_RAD] = flap_rad
 
+    # the state without attitude and velocity (those come from the unknowns z)
+    base_x = np.zeros(n_x)
+    base_x[0] = x_rwy_m
+    base_x[1] = y_rwy_m
+    base_x[2] = -height_m
+    wing_low = technique == 'wing_low'
+    xw, aw, xdot, yw = np.zeros(n_x), np.zeros(L.N_ACT), np.zeros(n_x), np.zeros_like(sim.y)
+
     def unpack(z: Arr) -> tuple[Arr, Arr]:
-        theta, phi, psi, vg, de, da, dr, thr = z
-        x = np.zeros(n_x)
-        x[0] = x_rwy_m
-        x[1] = y_rwy_m
-        x[2] = -height_m
-        x[6], x[7], x[8] = phi, theta, psi
-        v_rwy = vg * np.array([math.cos(gamma_rad), 0.0, -math.sin(gamma_rad)])
-        cph, sph = math.cos(phi), math.sin(phi)
-        cth, sth = math.cos(theta), math.sin(theta)
-        cps, sps = math.cos(psi), math.sin(psi)
-        m = np.array([[cth * cps, cth * sps, -sth],
-                      [sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth],
-                      [cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth]])
-        x[3:6] = m @ v_rwy
-        a = act.copy()
-        a[L.A_ELEVATOR_RAD], a[L.A_AILERON_RAD], a[L.A_RUDDER_RAD] = de, da, dr
-        a[L.A_THROTTLE] = thr
+        x, a = np.zeros(n_x), np.zeros(L.N_ACT)
+        _flight_state(z, base_x, act, gamma_rad, x, a)
         return x, a
 
     def residual(z: Arr) -> Arr:
-        x, a = unpack(z)
-        xdot, y = _eval(sim, x, a, env)
-        r = list(xdot[3:6] / 9.81) + list(xdot[9:12] * _MOMENT_SCALE)
-        r.append((y[L.Y_AIRSPEED_MPS] - airspeed_mps) / airspeed_mps)
-        if technique == 'wing_low':
-            r.append(z[2])
-        else:
-            r.append(y[L.Y_BETA_RAD])
-        return np.array(r)
+        r = np.zeros(N_Z)
+        _flight_residual(z, base_x, act, env, sim.p, sim.aero_arrays, gamma_rad,
+                         airspeed_mps, wing_low, xw, aw, xdot, yw, r)
+        return r
 
     # initial guess: the air velocity (ground velocity minus wind) of the airspeed with the
     # ground track along the runway, and for the crab the heading along it
@@ -296,9 +284,8 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
     # the compiled Newton first (a fraction of a millisecond); the bounded least-squares
     # solver where it stalls
     z = z0.copy()
-    base_x, _ = unpack(np.zeros(N_Z))
     res = _newton_flight(z, lo, hi, base_x, act, env, sim.p, sim.aero_arrays, gamma_rad,
-                         airspeed_mps, technique == 'wing_low', 1e-12, 50, np.zeros_like(sim.y))
+                         airspeed_mps, wing_low, 1e-12, 50, yw)
     if not res <= 1e-12:
         sol = least_squares(residual, z0, bounds=(lo, hi), xtol=1e-14, ftol=1e-14,
                             gtol=1e-14, max_nfev=2000)

@@ -263,6 +263,47 @@ def _fmt(v: int | float) -> str:
 
 
 # --- main -----------------------------------------------------------------------------------
+def declare_string_list(node: Any, name: str, default: Sequence[str],
+                        description: str) -> tuple[str, ...]:
+    """A string-array parameter (rclpy cannot infer the type of an empty default).
+
+    Raises:
+        NodeConfigError: the value is not a list of strings.
+    """
+    from rcl_interfaces.msg import ParameterDescriptor
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+    from rclpy.parameter import Parameter
+    desc = ParameterDescriptor(description=description, read_only=True)
+    try:
+        value = node.declare_parameter(
+            name, list(default) if default else Parameter.Type.STRING_ARRAY, desc).value
+    except (InvalidParameterTypeException, InvalidParameterValueException) as err:
+        raise NodeConfigError(f'parameter {name}: {err}') from None
+    if value is None:
+        return ()
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise NodeConfigError(f'parameter {name}: expected a list of strings, got {value!r}')
+    return tuple(v for v in value if v)
+
+
+def declare_topic_list(node: Any, name: str, default: Sequence[str],
+                       description: str) -> tuple[str, ...]:
+    """A string-array parameter of topic names, each resolved by the node (namespace,
+    remapping), duplicates dropped, order kept.
+
+    Raises:
+        NodeConfigError: not a list of strings, or a name that is not a valid topic name.
+    """
+    out = []
+    for t in declare_string_list(node, name, default, description):
+        try:
+            out.append(node.resolve_topic_name(t))
+        except Exception as err:   # noqa: BLE001 - rclpy raises its own error types
+            raise NodeConfigError(f'parameter {name}: {t!r} is not a valid topic name '
+                                  f'({str(err).splitlines()[0]})') from None
+    return tuple(dict.fromkeys(out))
+
+
 class ManagedNode:
     """Mixin for our nodes: ``request_exit(code, reason)`` ends :func:`run_node`'s spin;
     ``close()`` runs on every exit path (override it to flush or close files).

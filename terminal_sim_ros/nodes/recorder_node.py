@@ -81,6 +81,7 @@ from terminal_sim_ros.nodes.common import (
     NodeConfigError,
     ParamSpec,
     declare_parameters,
+    declare_topic_list,
     qos_keep_last,
     quiet_pub,
     quiet_sub,
@@ -159,29 +160,6 @@ class TopicState:
     received: int = 0
     last_log_ns: int = 0
     last_sequence: dict[bytes, int] = field(default_factory=dict)
-
-
-def declare_string_list(node: Any, name: str, default: Sequence[str],
-                        description: str) -> tuple[str, ...]:
-    """A string-array parameter (rclpy cannot infer the type of an empty default).
-
-    Raises:
-        NodeConfigError: the value is not a list of strings.
-    """
-    from rcl_interfaces.msg import ParameterDescriptor
-    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-    from rclpy.parameter import Parameter
-    desc = ParameterDescriptor(description=description, read_only=True)
-    try:
-        value = node.declare_parameter(
-            name, list(default) if default else Parameter.Type.STRING_ARRAY, desc).value
-    except (InvalidParameterTypeException, InvalidParameterValueException) as err:
-        raise NodeConfigError(f'parameter {name}: {err}') from None
-    if value is None:
-        return ()
-    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-        raise NodeConfigError(f'parameter {name}: expected a list of strings, got {value!r}')
-    return tuple(v for v in value if v)
 
 
 # --- types, definitions, QoS -----------------------------------------------------------------
@@ -336,24 +314,14 @@ class RecorderNode(Node, ManagedNode):
     # --- configuration ------------------------------------------------------------------------
     def _read_parameters(self) -> RecorderConfig:
         v = declare_parameters(self, PARAMS)
-        lists = {name: declare_string_list(self, name, default, desc)
-                 for name, default, desc in LIST_PARAMS}
+        resolved = {name: declare_topic_list(self, name, default, desc)
+                    for name, default, desc in LIST_PARAMS}
         if not v['output']:
             raise NodeConfigError('parameter output: give the bag directory to create')
         try:
             output = check_output_path(v['output'])
         except BagError as err:
             raise NodeConfigError(f'parameter output: {err}') from None
-        resolved = {}
-        for name, values in lists.items():
-            out = []
-            for t in values:
-                try:
-                    out.append(self.resolve_topic_name(t))
-                except Exception as err:   # noqa: BLE001 - rclpy raises its own error types
-                    raise NodeConfigError(f'parameter {name}: {t!r} is not a valid topic name '
-                                          f'({str(err).splitlines()[0]})') from None
-            resolved[name] = tuple(dict.fromkeys(out))
         return RecorderConfig(output, resolved['topics'], resolved['exclude_topics'],
                               v['contract_scenario'], v['stamp_source'], v['qos_depth'],
                               v['chunk_size'], v['compress'], v['max_messages'],

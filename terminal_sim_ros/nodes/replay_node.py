@@ -64,10 +64,11 @@ from terminal_sim_ros.nodes.common import (
     NodeConfigError,
     ParamSpec,
     declare_parameters,
+    declare_topic_list,
     qos_keep_last,
     run_node,
 )
-from terminal_sim_ros.nodes.recorder_node import declare_string_list, message_class
+from terminal_sim_ros.nodes.recorder_node import message_class
 
 if TYPE_CHECKING:
     from rclpy.publisher import Publisher
@@ -210,17 +211,10 @@ class ReplayNode(Node, ManagedNode):
     # --- configuration ------------------------------------------------------------------------
     def _read_parameters(self) -> ReplayConfig:
         v = declare_parameters(self, PARAMS)
-        topics = declare_string_list(self, 'topics', (), 'topics to play (empty: all)')
+        topics = declare_topic_list(self, 'topics', (), 'topics to play (empty: all)')
         if not v['bag']:
             raise NodeConfigError('parameter bag: give the bag directory or .mcap file')
-        resolved = []
-        for t in topics:
-            try:
-                resolved.append(self.resolve_topic_name(t))
-            except Exception as err:   # noqa: BLE001 - rclpy raises its own error types
-                raise NodeConfigError(f'parameter topics: {t!r} is not a valid topic name '
-                                      f'({str(err).splitlines()[0]})') from None
-        return ReplayConfig(Path(v['bag']), v['rate'], tuple(dict.fromkeys(resolved)),
+        return ReplayConfig(Path(v['bag']), v['rate'], topics,
                             v['loop'], v['publish_clock'], v['clock_rate_hz'],
                             v['start_paused'], v['min_subscribers'], v['discovery_timeout_s'],
                             v['match_grace_s'], v['start_delay_s'], v['spin_wait_s'],

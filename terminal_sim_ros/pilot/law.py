@@ -390,12 +390,11 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
         ps[P.PS_V_VAR] = 0.0
         ps[P.PS_GUST_ADD] = 0.0
 
-    # the gust additive: sigma of the airspeed about its low-passed mean; it follows the
-    # estimate on the approach and holds from the flare entry on
-    v_mean = _lowpass(ps, P.PS_V_MEAN, airspeed, dt, pp[P.PP_TAU_GUST])
-    dv = airspeed - v_mean
-    sigma_v = math.sqrt(max(_lowpass(ps, P.PS_V_VAR, dv * dv, dt, pp[P.PP_TAU_GUST]), 0.0))
+    # the gust additive: sigma of the airspeed about its low-passed mean, estimated on the
+    # approach and held from the flare entry on
     if mode == MODE_APPROACH:
+        dv = airspeed - _lowpass(ps, P.PS_V_MEAN, airspeed, dt, pp[P.PP_TAU_GUST])
+        sigma_v = math.sqrt(_lowpass(ps, P.PS_V_VAR, dv * dv, dt, pp[P.PP_TAU_GUST]))
         ps[P.PS_GUST_ADD] = _clip(pp[P.PP_GUST_K] * (sigma_v - pp[P.PP_GUST_DEADBAND]), 0.0,
                                   pp[P.PP_GUST_MAX])
     gust_add = ps[P.PS_GUST_ADD]

@@ -69,14 +69,17 @@ def test_runs_are_deterministic() -> None:
     assert a.summary['pilot_modes'] == b.summary['pilot_modes']
 
 
-def _with_gust_additive(name: str, k: float):  # type: ignore[no-untyped-def]
+def _with_pilot(scn, section: str, **changes: float):  # type: ignore[no-untyped-def]
+    """``scn`` with fields of one section of its pilot configuration changed."""
     from dataclasses import replace
-
-    from terminal_sim_ros.scenario import load_scenario
-    scn = load_scenario(name)
     pilot = scn.pilot
-    return replace(scn, pilot=replace(pilot, approach=replace(pilot.approach,  # type: ignore
-                                                             gust_additive=k)))
+    return replace(scn, pilot=replace(pilot, **{  # type: ignore[arg-type]
+        section: replace(getattr(pilot, section), **changes)}))
+
+
+def _with_gust_additive(name: str, k: float):  # type: ignore[no-untyped-def]
+    from terminal_sim_ros.scenario import load_scenario
+    return _with_pilot(load_scenario(name), 'approach', gust_additive=k)
 
 
 def test_gust_additive_changes_nothing_in_steady_wind() -> None:
@@ -106,14 +109,11 @@ def test_gust_additive_flies_a_faster_approach_in_turbulence() -> None:
 
 
 def _mc_case(case_id: str, **flare: float):  # type: ignore[no-untyped-def]
-    from dataclasses import replace
-
     from terminal_sim_ros.study import grid, load_sweep
     from terminal_sim_ros.study import monte_carlo as MC
     case = next(c for c in MC.expand(load_sweep('monte_carlo')) if c['case_id'] == case_id)
-    scn = MC.case_scenario(grid.base_scenario(case['base_scenario']), case)
-    pilot = scn.pilot
-    return replace(scn, pilot=replace(pilot, flare=replace(pilot.flare, **flare)))  # type: ignore
+    return _with_pilot(MC.case_scenario(grid.base_scenario(case['base_scenario']), case),
+                       'flare', **flare)
 
 
 def test_a_bounce_goes_back_to_the_flare() -> None:
@@ -132,13 +132,9 @@ def test_a_bounce_goes_back_to_the_flare() -> None:
 
 
 def test_flaps_come_up_on_the_rollout_when_asked() -> None:
-    from dataclasses import replace
-
     from terminal_sim_ros.scenario import load_scenario
     scn = load_scenario('crosswind_8mps')
-    pilot = scn.pilot
-    up = replace(scn, pilot=replace(pilot, rollout=replace(  # type: ignore
-        pilot.rollout, flap_retract_delay_s=0.5)))  # type: ignore
+    up = _with_pilot(scn, 'rollout', flap_retract_delay_s=0.5)
     kept, retracted = run_scenario(scn), run_scenario(up)
     assert kept.history.act[-1, L.A_FLAP_RAD] > 0.5
     assert retracted.history.act[-1, L.A_FLAP_RAD] == 0.0
@@ -151,11 +147,8 @@ def test_angle_of_attack_protection_keeps_a_gusty_approach_out_of_the_stall() ->
     database) for 2.0 s and the airplane hits the ground 99 m short, sinking 12 m/s; with it
     the gusts still push alpha past the stall, for 0.7 s, and the airplane lands on the
     runway at 0.54 m/s."""
-    from dataclasses import replace
     scn = _mc_case('s20240601_i0559')
-    pilot = scn.pilot
-    unprotected = replace(scn, pilot=replace(pilot, gains=replace(  # type: ignore
-        pilot.gains, max_alpha_rad=np.radians(30.0))))  # type: ignore
+    unprotected = _with_pilot(scn, 'gains', max_alpha_rad=np.radians(30.0))
 
     def stalled_s(r):  # type: ignore[no-untyped-def]
         before = r.history.time_s < r.summary['touchdown']['time_s']
