@@ -30,9 +30,9 @@ from terminal_sim_ros.core.tables import (AXMETA_WIDTH, MAX_DIMS, META_WIDTH, Ta
                                           pack_tables, shared_axes)
 
 SCHEMA_VERSION = 1
-# dynamic pressure of lift and pitching moment: the total one (DAVE-ML, Stevens & Lewis),
-# that of the u-w velocity components (crossflow; finite when parked broadside to the wind),
-# or the total one up to 30 deg of sideslip blending into the u-w one at 60 deg
+# dynamic pressure of lift, drag and pitching moment: the total one (DAVE-ML, Stevens &
+# Lewis), that of the u-w velocity components (crossflow; finite when parked broadside to the
+# wind), or the total one up to 30 deg of sideslip blending into the u-w one at 60 deg
 LONGITUDINAL_PRESSURE = ('blended', 'total', 'uw')
 
 IArr = npt.NDArray[np.int64]

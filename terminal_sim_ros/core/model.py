@@ -404,8 +404,10 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         alpha = 0.0
         beta = 0.0
     qbar = 0.5 * rho * vt2
-    # lift and pitching moment: total dynamic pressure, crossflow (u-w) one, or the total
-    # one blending into the crossflow one between 30 and 60 deg of sideslip (smoothstep)
+    # lift, drag and pitching moment (the forces in the x-z plane of the stability axes):
+    # total dynamic pressure, crossflow (u-w) one, or the total one blending into the
+    # crossflow one between 30 and 60 deg of sideslip (smoothstep); a broadside wind then
+    # gives side force, not a lift or drag along an ill-defined angle of attack
     mode_q = p[L.P_LON_PRESSURE]
     if mode_q > 1.5:
         qbar_uw = 0.5 * rho * vuw2
@@ -721,7 +723,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             c_pitch += ad_pitch * adh
             c_yaw += ad_yaw * adh
         lift = qbar_uw * area * c_lift
-        drag = qbar * area * c_drag
+        drag = qbar_uw * area * c_drag
         side = qbar * area * c_side
         fax = -drag * ca + lift * sa
         fay = side

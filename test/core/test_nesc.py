@@ -91,8 +91,9 @@ needs_nesc = pytest.mark.skipif(not (NESC_DIR / 'consensus_spread.txt').is_file(
 # Multilinear interpolation of that table is the only approximation; the grid bounds its
 # error (checked in test_generated_tables_reproduce_the_reference_models). The brick's pitch
 # damping is M = qbar S c Cmq q c / (2 V) with the total qbar (brick_aero.dml; SIM 05 reports
-# exactly that moment): its database asks for the total dynamic pressure on lift and
-# pitching moment (reference.longitudinal_pressure: total), so Cmq stays a constant.
+# exactly that moment): both databases ask for the total dynamic pressure on lift, drag and
+# pitching moment (reference.longitudinal_pressure: total), so that the sphere's drag and
+# the brick's Cmq stay what the DAVE-ML models say at any sideslip.
 
 SPHERE_CD = 0.1                      # cannonball_aero.dml
 SPHERE_BETA_STEP_DEG = 0.1           # interpolation error CD h^2/8 = 3.8e-7 CD
@@ -131,7 +132,8 @@ def sphere_aero_yaml() -> str:
     bp = sphere_beta_breakpoints()
     reference = {'area_m2': float(f'{0.1963495 * U.FT ** 2:.15g}'),   # SWING 0.1963495 ft2
                  'span_m': 0.5 * U.FT, 'chord_m': 0.5 * U.FT,            # the diameter
-                 'moment_reference_m': [0.0, 0.0, 0.0]}
+                 'moment_reference_m': [0.0, 0.0, 0.0],
+                 'longitudinal_pressure': 'total'}     # drag on the total qbar (DAVE-ML)
     terms = [_table_term('CD', 'CD_wind_axes', 'one', bp, SPHERE_CD * np.cos(bp)),
              _table_term('CY', 'CY_from_wind_axis_drag', 'one', bp, -SPHERE_CD * np.sin(bp))]
     return _aero_doc('nesc_sphere', 'NESC cannonball (cannonball_aero.dml): CD = 0.1 along '

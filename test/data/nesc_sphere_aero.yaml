@@ -10,6 +10,7 @@ reference:
   span_m: 0.1524
   chord_m: 0.1524
   moment_reference_m: [0.0, 0.0, 0.0]
+  longitudinal_pressure: total
 terms:
 - coefficient: CD
   name: CD_wind_axes
