@@ -86,10 +86,15 @@ def summary_row(case: Case, summary: dict[str, Any], *, inputs: Row | None = Non
         touchdown_sink_mps=float(td['sink_rate_mps']) if td is not None else math.nan,
         stopped=bool(summary['stopped']),
         strikes=';'.join(str(s['point']) for s in summary['strikes']),
-        max_lateral_deviation_m=float(summary['max_lateral_deviation_m']),
+        max_lateral_deviation_m=_number(summary['max_lateral_deviation_m']),
         rollout_distance_m=float(rollout) if rollout is not None else math.nan,
     )
     return row
+
+
+def _number(value: float | None) -> float:
+    """A metric as a float column value: NaN where the run has none (no touchdown)."""
+    return math.nan if value is None else float(value)
 
 
 def failed_row(case: Case, error: str, *, inputs: Row | None = None) -> Row:

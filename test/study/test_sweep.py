@@ -187,3 +187,21 @@ def test_an_unknown_start_method_is_a_sweep_error(tmp_path: Path) -> None:
     with pytest.raises(SweepError, match='start method'):
         run_sweep(load_sweep(_spec(tmp_path)), tmp_path / 'out', workers=2, progress=False,
                   start_method='thread')
+
+
+def test_a_run_that_never_touches_down_is_an_ok_row_with_empty_metrics() -> None:
+    """A run that ends in the air (no touchdown, so no rollout or centerline deviation) is a
+    row of its own, with NaN in the metrics it has none of, not a failed case."""
+    import math
+
+    from terminal_sim_ros.runner import run_summary
+    from terminal_sim_ros.scenario import load_scenario
+    from terminal_sim_ros.study import grid
+    summary = run_summary(load_scenario('crosswind_8mps'), duration_s=3.0)
+    assert summary['touchdown'] is None and summary['max_lateral_deviation_m'] is None
+    case = {'case_id': 'v33_xw8', 'approach_speed_mps': 33.0, 'crosswind_mps': 8.0}
+    row = grid.summary_row(case, summary)
+    assert row['status'] == 'ok' and not row['stopped']
+    for key in ('touchdown_sink_mps', 'rollout_distance_m', 'max_lateral_deviation_m'):
+        assert math.isnan(row[key]), key
+    assert row['min_wingtip_clearance_m'] > 5.0
