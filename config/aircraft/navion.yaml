@@ -11,7 +11,7 @@
 schema_version: 1
 name: navion
 description: Ryan Navion, 2750 lb, landing gear down, 205 hp Continental E-185
-aero_database: navion_aero.yaml        # nonlinear, flaps, stall, ground effect
+aero_database: navion_vlm_aero.yaml    # terminal-sim aero build navion (lattice with ground image)
 
 geometry:
   wing_area_m2: 17.09                  # 184 ft2 [S2][S3]

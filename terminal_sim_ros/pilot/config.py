@@ -123,7 +123,7 @@ class Flare:
     Sink command ``-(h / tau) - touchdown_sink`` on the main-wheel height h; it starts at
     ``h = tau (sink - touchdown_sink)`` (within the bounds), so the command is continuous
     and the flare height scales with the sink rate. Power goes to idle over the flare in
-    proportion to the height left. Above ``float_speed_mps`` the airplane holds off at
+    proportion to the height left, and over three time constants at the latest. Above ``float_speed_mps`` the airplane holds off at
     ``float_height_m`` while the speed bleeds (blended over ``float_speed_band_mps``). The
     pitch and flight-path loops lag the command by about 0.2 m/s of sink at contact, so
     the measured touchdown sink is about ``touchdown_sink_mps + 0.2``.
@@ -156,12 +156,16 @@ class Rollout:
     wheel, the rudder and the differential brakes act on the yaw-rate error.
     """
 
-    bank_hold_s: float = 0.3                   # bank held after the first main touches
+    bank_hold_s: float = 0.6                   # bank held after the first main touches
     bank_release_rate_radps: float = 3.0 * DEG  # then levelled at this rate
     derotation_rate_radps: float = 4.0 * DEG   # nose lowered at this rate ...
     derotation_pitch_rad: float = -1.0 * DEG   # ... to this pitch command
     elevator_rad: float = -12.0 * DEG          # elevator on the roll (negative: aft, keeps
     elevator_rate_radps: float = 5.0 * DEG     # the braking load off the nose strut)
+    # pitch the rollout's pitch loop holds at most: below it the elevator stays at the aft
+    # value, above it (the nose wheel lifting off; the Navion sits at 1.1 deg at rest) the
+    # loop eases the elevator forward, to neutral at most, with pitch-rate damping
+    nose_lift_pitch_rad: float = 0.0 * DEG
     centerline_time_constant_s: float = 3.0    # T of the lateral-speed command
     centerline_integral_s: float = 10.0
     max_lateral_speed_mps: float = 1.5
@@ -354,6 +358,8 @@ def _load_rollout(sec: Section) -> Rollout:
                           max_value=30.0),
         elevator_rate_radps=_deg(sec, 'elevator_rate_deg_s', d.elevator_rate_radps,
                                  positive=True),
+        nose_lift_pitch_rad=_deg(sec, 'nose_lift_pitch_deg', d.nose_lift_pitch_rad,
+                                 min_value=-10.0, max_value=20.0),
         centerline_time_constant_s=sec.get_float('centerline_time_constant_s',
                                                  d.centerline_time_constant_s,
                                                  positive=True),
@@ -665,6 +671,7 @@ def pack_pilot(cfg: PilotConfig, scn: Scenario, sim: Simulation, tr: TrimResult 
     pp[P.PP_THETA_GROUND] = r.derotation_pitch_rad
     pp[P.PP_ELEV_ROLLOUT] = r.elevator_rad
     pp[P.PP_ELEV_RATE] = r.elevator_rate_radps
+    pp[P.PP_THETA_NOSE_LIFT] = r.nose_lift_pitch_rad
     pp[P.PP_T_CENTERLINE] = r.centerline_time_constant_s
     pp[P.PP_T_CENTERLINE_I] = r.centerline_integral_s
     pp[P.PP_YDOT_MAX] = r.max_lateral_speed_mps

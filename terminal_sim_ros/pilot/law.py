@@ -87,6 +87,9 @@ MODE_NAMES: dict[int, str] = {
 }
 
 _PI = math.pi
+NOSE_LOW_FADE_M = 1.0
+"""Height band above the float height over which a fast float's nose-low pitch allowance
+fades out: at the float height the flare keeps its touchdown minimum pitch."""
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -155,8 +158,14 @@ def _enter_touchdown(ps: Arr, t: float, theta: float, phi: float) -> int:
 def _pitch_loop(pp: Arr, ps: Arr, theta_cmd: float, theta: float, q: float, ks: float,
                 dt: float) -> float:
     """Elevator for a pitch command: P + rate + integrator (anti-windup at the stops)."""
-    lo = pp[P.PP_ELEV_MIN]
-    hi = pp[P.PP_ELEV_MAX]
+    return _pitch_loop_within(pp, ps, theta_cmd, theta, q, ks, dt, pp[P.PP_ELEV_MIN],
+                              pp[P.PP_ELEV_MAX])
+
+
+@njit(cache=True, error_model='numpy')
+def _pitch_loop_within(pp: Arr, ps: Arr, theta_cmd: float, theta: float, q: float,
+                       ks: float, dt: float, lo: float, hi: float) -> float:
+    """:func:`_pitch_loop` with the elevator (and its integrator) kept within [lo, hi]."""
     ps[P.PS_LAST_THETA_CMD] = theta_cmd
     e = theta_cmd - theta
     u = ps[P.PS_I_ELEV] - ks * (pp[P.PP_K_PITCH] * e - pp[P.PP_K_PITCH_RATE] * q)
@@ -460,6 +469,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             mode = _enter(ps, MODE_FLARE, t)
             ps[P.PS_THR_FLARE] = 0.0
             ps[P.PS_H_FLARE] = max(h_main, 0.1)
+            ps[P.PS_T_FLARE] = t
     elif mode == MODE_APPROACH:
         h_flare = _clip(pp[P.PP_TAU_FLARE] * (vz - pp[P.PP_SINK_TD]),
                         pp[P.PP_H_FLARE_MIN], pp[P.PP_H_FLARE_MAX])
@@ -470,6 +480,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             ps[P.PS_THR_CMD] = act[L.A_THROTTLE]
             ps[P.PS_THR_FLARE] = act[L.A_THROTTLE]
             ps[P.PS_H_FLARE] = max(h_main, 0.1)
+            ps[P.PS_T_FLARE] = t
     elif mode == MODE_FLARE or mode == MODE_DECRAB:
         if any_wheel:
             mode = _enter_touchdown(ps, t, theta, phi)
@@ -482,6 +493,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
         ps[P.PS_THR_CMD] = act[L.A_THROTTLE]
         ps[P.PS_THR_FLARE] = act[L.A_THROTTLE]
         ps[P.PS_H_FLARE] = max(h_main, 0.1)
+        ps[P.PS_T_FLARE] = t
     elif mode == MODE_TOUCHDOWN or mode == MODE_DEROTATION:
         if c_nose and all_main:
             mode = _enter(ps, MODE_ROLLOUT, t)
@@ -564,13 +576,18 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             hdot_cmd = -(h_main - k * pp[P.PP_H_FLOAT]) / pp[P.PP_TAU_FLARE] \
                 - (1.0 - k) * pp[P.PP_SINK_TD]
             gamma_cmd = math.atan2(hdot_cmd, vgc)
-            # while floating fast the pitch may go below the touchdown minimum
-            th_lo = pp[P.PP_THETA_FLARE_MIN] - k * (pp[P.PP_THETA_FLARE_MIN] + 0.035)
+            # while floating fast the pitch may go below the touchdown minimum, but not in
+            # the last metre above the float height (mains first, never the nose wheel)
+            k_lo = k * _clip((h_main - pp[P.PP_H_FLOAT]) / NOSE_LOW_FADE_M, 0.0, 1.0)
+            th_lo = pp[P.PP_THETA_FLARE_MIN] - k_lo * (pp[P.PP_THETA_FLARE_MIN] + 0.035)
             theta_cmd = _flight_path_pitch(pp, ps, gamma_cmd, gamma, th_lo,
                                            pp[P.PP_THETA_FLARE_MAX], dt)
             # power to idle over the flare (in proportion to the height left, at most at
-            # the flare's throttle rate; at once while floating fast)
-            thr_h = ps[P.PS_THR_FLARE] * _clip(h_main / ps[P.PS_H_FLARE], 0.0, 1.0) * (1.0 - k)
+            # the flare's throttle rate; at once while floating fast), and in any case over
+            # three flare time constants (a flare held off by turbulence does not keep power)
+            fade = _clip(1.0 - (t - ps[P.PS_T_FLARE]) / (3.0 * pp[P.PP_TAU_FLARE]), 0.0, 1.0)
+            thr_h = ps[P.PS_THR_FLARE] * _clip(h_main / ps[P.PS_H_FLARE], 0.0, 1.0) \
+                * (1.0 - k) * fade
             ps[P.PS_THR_CMD] = max(_toward(ps[P.PS_THR_CMD], 0.0,
                                            pp[P.PP_THR_RATE_FLARE] * dt), thr_h)
             ps[P.PS_THR_CMD] = min(ps[P.PS_THR_CMD], ps[P.PS_THR_FLARE])
@@ -615,9 +632,16 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
         ps[P.PS_BRAKE] = 0.0
     elif mode == MODE_ROLLOUT or mode == MODE_ABORT:
         cmd[L.A_THROTTLE] = 0.0
+        # aft elevator (ramped in) keeps the braking load off the nose strut; a pitch loop
+        # on the nose-lift pitch eases it, to neutral at most and with pitch-rate damping,
+        # when the nose wheel starts to lift off (the airplane would fly off at speed)
         ps[P.PS_ELEV_CMD] = _toward(ps[P.PS_ELEV_CMD], pp[P.PP_ELEV_ROLLOUT],
                                     pp[P.PP_ELEV_RATE] * dt)
-        cmd[L.A_ELEVATOR_RAD] = ps[P.PS_ELEV_CMD]
+        aft = ps[P.PS_ELEV_CMD]
+        lo = min(aft, 0.0)
+        hi = max(aft, 0.0)
+        cmd[L.A_ELEVATOR_RAD] = _pitch_loop_within(pp, ps, pp[P.PP_THETA_NOSE_LIFT], theta,
+                                                   q, ks, dt, lo, hi)
         braking = any_main if mode == MODE_ABORT else \
             t - ps[P.PS_T_NOSE] >= pp[P.PP_BRAKE_DELAY]
         if mode == MODE_ROLLOUT and pp[P.PP_FLAP_RETRACT_DELAY] >= 0.0 \

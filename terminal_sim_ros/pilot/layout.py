@@ -138,7 +138,8 @@ PP_FLAP_RETRACT_DELAY = 108  # flaps up this long after nose-wheel contact (< 0:
 PP_T_BOUNCE = 109         # every wheel off this long after a touchdown: a bounce (< 0: never)
 PP_H_BOUNCE = 110         # ... with the mains at least this high (m)
 PP_ALPHA_MAX = 111        # the most angle of attack a pitch command in the air may ask for
-N_PP = 112
+PP_THETA_NOSE_LIFT = 112  # rollout: pitch above which the aft elevator is eased (nose wheel lifting)
+N_PP = 113
 
 # --- pilot state ps -----------------------------------------------------------------------
 PS_MODE = 0
@@ -172,4 +173,5 @@ PS_V_MEAN = 27            # airspeed low-passed over the gust filter time (m/s)
 PS_V_VAR = 28             # low-passed squared deviation from it (m^2/s^2)
 PS_GUST_ADD = 29          # the gust additive now (held from the flare entry)
 PS_T_CONTACT = 30         # last time a wheel touched the ground
-N_PS = 31
+PS_T_FLARE = 31           # time of the flare entry
+N_PS = 32

@@ -59,7 +59,7 @@ def test_the_database_is_the_tools_output_for_the_shipped_geometry(db) -> None:
 
 
 def test_the_terms_are_those_of_the_classic_database(db) -> None:
-    classic = load_aero_database(ROOT / 'config' / 'aircraft' / 'navion_aero.yaml')
+    classic = load_aero_database(ROOT / 'config' / 'aircraft' / 'navion_classic_aero.yaml')
     ours = {t.name: t for t in db.terms}
     for t in classic.terms:
         assert t.name in ours, t.name

@@ -84,9 +84,9 @@ def test_touchdown_order_matches_the_core_summary(run: RunResult,
     for a in both:
         assert a.touchdown is not None
         assert list(a.touchdown.order) == core['order'] == ['left', 'right', 'nose']
-        # the first loaded sample is the first sample at or after the event
-        assert 0.0 <= a.touchdown.time_s - core['time_s'] < run.dt_s + 1e-9
-        assert a.bounces == () and run.summary['bounces'] == 0
+        # the first loaded sample (one a control period) is the first at or after the event
+        assert 0.0 <= a.touchdown.time_s - core['time_s'] < run.control_period_s + 1e-9
+        assert len(a.bounces) == run.summary['bounces']
 
 
 def test_main_leg_peaks_match_the_core_within_sampling(run: RunResult,

@@ -227,7 +227,7 @@ def test_malformed_database_names_file_and_key(tmp_path: Path, change: dict, key
 
 @pytest.fixture(scope='module')
 def navion_db() -> AeroDatabase:
-    return load_aero_database(CONFIG / 'navion_aero.yaml')
+    return load_aero_database(CONFIG / 'navion_classic_aero.yaml')
 
 
 @pytest.fixture(scope='module')
@@ -383,8 +383,38 @@ def test_aircraft_naming_a_missing_aero_database_is_an_error_on_that_key(tmp_pat
     from terminal_sim_ros.core.aircraft import load_aircraft
     text = (CONFIG / 'navion.yaml').read_text(encoding='utf-8')
     bad = tmp_path / 'plane.yaml'
-    bad.write_text(text.replace('aero_database: navion_aero.yaml',
+    bad.write_text(text.replace('aero_database: navion_vlm_aero.yaml',
                                 'aero_database: nothere.yaml'), encoding='utf-8')
     with pytest.raises(ConfigError) as err:
         load_aircraft(bad)
     assert str(err.value).startswith(f'{bad}: aero_database: nothere.yaml')
+
+
+def test_a_broadside_wind_on_a_parked_airplane_gives_side_force_only() -> None:
+    """A wind exactly across a parked Navion: with the blended longitudinal dynamic pressure
+    (the Navion's) lift and drag, which act in the body x-z plane at an angle of attack the
+    flow does not define, vanish with the u-w dynamic pressure and the wind gives side force
+    (and yawing and rolling moments) only; on the total dynamic pressure (DAVE-ML's) the drag
+    table pushes the airplane along its x axis."""
+    from terminal_sim_ros.core import layout as L
+    from terminal_sim_ros.core.model import derivatives
+    from terminal_sim_ros.runner import make_simulation
+    from terminal_sim_ros.scenario import load_scenario
+    sim, _ = make_simulation(load_scenario('at_rest_crosswind'))
+    x = sim.x.copy()
+    x[3:6] = 0.0
+    x[6:9] = 0.0
+    x[9:12] = 0.0
+    env = np.zeros(L.N_ENV)
+    env[1] = 15.0                  # runway axes: blowing to the right, across the nose
+    forces = {}
+    for mode in (0.0, 1.0):        # blended, total
+        p = sim.p.copy()
+        p[L.P_LON_PRESSURE] = mode
+        y = np.zeros_like(sim.y)
+        derivatives(x, sim.act, env, p, sim.aero_arrays, np.zeros_like(x), y, True)
+        forces[mode] = y[L.Y_FORCE_AERO_BODY_N:L.Y_FORCE_AERO_BODY_N + 3].copy()
+    blended, total = forces[0.0], forces[1.0]
+    assert abs(blended[1]) > 100.0
+    assert blended[0] == 0.0 and blended[2] == 0.0
+    assert total[0] < -100.0        # qbar S CD(alpha = 0): about 140 N

@@ -8,7 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.config import Section
+from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.pilot import layout as P
 from terminal_sim_ros.pilot.config import PilotConfig, load_pilot, pack_pilot
@@ -109,8 +111,30 @@ def test_pack_derives_geometry_limits_and_feed_forwards() -> None:
     assert names[int(pp[P.PP_RIGHT_LEG])] == 'right'
     assert pp[P.PP_HAS_TIPS] == 1.0 and pp[P.PP_TIP_LEFT_M + 1] < -5.0
     assert pp[P.PP_V_APP] == pytest.approx(33.0)
-    # steady sideslip: rudder about equal to the sideslip, aileron against the dihedral
-    # (the Navion trims wing-low at beta -14.5 deg with rudder -14 deg, aileron +7 deg)
-    assert 0.7 < pp[P.PP_KR_BETA] < 1.3
-    assert -1.0 < pp[P.PP_KA_BETA] < -0.2
+    # steady sideslip: rudder with the sideslip, aileron against the dihedral, side force
+    # into the sideslip; and the ratios balance the database's own roll and yaw
+    # derivatives at the trimmed approach (evaluated here from the database tables, not
+    # from the compiled model the pilot differentiates)
+    ka, kr = pp[P.PP_KA_BETA], pp[P.PP_KR_BETA]
+    assert kr > 0.2 and ka < -0.2
     assert pp[P.PP_KNY_BETA] < 0.0
+    assert tr is not None
+    y = np.zeros_like(sim.y)
+    derivatives(tr.x, tr.act, np.zeros(L.N_ENV), sim.p, sim.aero_arrays,
+                np.zeros_like(tr.x), y, True)
+    at = {'alpha_rad': float(y[L.Y_ALPHA_RAD]), 'hb': float(y[L.Y_HB]),
+          'mach': float(y[L.Y_MACH]), 'flap_rad': float(tr.act[L.A_FLAP_RAD]),
+          'elevator_rad': float(tr.act[L.A_ELEVATOR_RAD]),
+          'aileron_rad': float(tr.act[L.A_AILERON_RAD]),
+          'rudder_rad': float(tr.act[L.A_RUDDER_RAD]), 'beta_rad': float(y[L.Y_BETA_RAD])}
+    db, h = scn.aircraft.aero, 0.01
+
+    def slope(name: str) -> tuple[float, float]:
+        hi = db.evaluate(**{**at, name: at.get(name, 0.0) + h})
+        lo = db.evaluate(**{**at, name: at.get(name, 0.0) - h})
+        return (hi['Cl'] - lo['Cl']) / (2 * h), (hi['Cn'] - lo['Cn']) / (2 * h)
+
+    (l_b, n_b), (l_a, n_a), (l_r, n_r) = (slope(v) for v in
+                                          ('beta_rad', 'aileron_rad', 'rudder_rad'))
+    assert abs(l_b + l_a * ka + l_r * kr) < 0.02 * abs(l_b)
+    assert abs(n_b + n_a * ka + n_r * kr) < 0.02 * abs(n_b)

@@ -117,17 +117,18 @@ def _mc_case(case_id: str, **flare: float):  # type: ignore[no-untyped-def]
 
 
 def test_a_bounce_goes_back_to_the_flare() -> None:
-    """A Monte Carlo case whose first touchdown bounces in a lateral gust (i0237): without
-    the bounce rule the pilot derotates in the air, hops four times and strikes the right
-    wingtip; with it the pilot flares again, lands, and no wingtip touches the runway."""
-    with_rule = run_scenario(_mc_case('s20240601_i0237'))
-    without = run_scenario(_mc_case('s20240601_i0237', bounce_time_s=-1.0))
+    """A Monte Carlo case whose first touchdown bounces in moderate turbulence (i0355):
+    without the bounce rule the pilot derotates in the air and strikes the right wingtip and
+    the propeller; with it the pilot flares again, lands, and nothing touches the runway
+    (over the 1,000 cases the rule takes the cases with a strike from 277 to 158)."""
+    with_rule = run_scenario(_mc_case('s20240601_i0355'))
+    without = run_scenario(_mc_case('s20240601_i0355', bounce_time_s=-1.0))
     modes = [m['mode'] for m in with_rule.summary['pilot_modes']]
     first_td = modes.index('touchdown')
     assert 'flare' in modes[first_td:]
     assert 'flare' not in [m['mode'] for m in without.summary['pilot_modes']][first_td:]
     assert any('wingtip' in s['point'] for s in without.summary['strikes'])
-    assert not any('wingtip' in s['point'] for s in with_rule.summary['strikes'])
+    assert with_rule.summary['strikes'] == []
     assert with_rule.summary['stopped']
 
 
@@ -142,21 +143,63 @@ def test_flaps_come_up_on_the_rollout_when_asked() -> None:
 
 
 def test_angle_of_attack_protection_keeps_a_gusty_approach_out_of_the_stall() -> None:
-    """Monte Carlo case i0559 loses 11 m/s of airspeed to a gust on the approach. Pulling
-    for the glide path without the protection holds alpha past the stall (17.7 deg in the
-    database) for 2.0 s and the airplane hits the ground 99 m short, sinking 12 m/s; with it
-    the gusts still push alpha past the stall, for 0.7 s, and the airplane lands on the
-    runway at 0.54 m/s."""
-    scn = _mc_case('s20240601_i0559')
+    """Monte Carlo case i0342 loses airspeed to the turbulence on the approach. Pulling for
+    the glide path without the protection holds alpha past the stall (15 deg at 30 deg flap
+    in the database) for 2.8 s and the airplane hits the ground 155 m short, sinking 8.9
+    m/s; with it the gusts still push alpha past the stall, for 0.5 s, and the airplane lands on
+    the runway at 1.9 m/s."""
+    scn = _mc_case('s20240601_i0342')
     unprotected = _with_pilot(scn, 'gains', max_alpha_rad=np.radians(30.0))
 
     def stalled_s(r):  # type: ignore[no-untyped-def]
         before = r.history.time_s < r.summary['touchdown']['time_s']
-        return float(np.sum(np.degrees(r.history.y[before, L.Y_ALPHA_RAD]) > 17.7) * r.dt_s)
+        return float(np.sum(np.degrees(r.history.y[before, L.Y_ALPHA_RAD]) > 15.0) * r.dt_s)
 
     on, off = run_scenario(scn), run_scenario(unprotected)
-    assert off.summary['touchdown']['sink_rate_mps'] > 10.0
+    assert off.summary['touchdown']['sink_rate_mps'] > 7.0
     assert off.summary['touchdown']['x_m'] < 0.0
-    assert on.summary['touchdown']['sink_rate_mps'] < 1.0
+    assert on.summary['touchdown']['sink_rate_mps'] < 2.5
+    assert stalled_s(on) < 0.6
     assert on.summary['touchdown']['x_m'] > 0.0
     assert stalled_s(on) < 0.5 * stalled_s(off)
+
+
+def test_flare_power_is_at_idle_three_time_constants_after_the_flare_starts() -> None:
+    """Monte Carlo case i0012 (moderate turbulence, a light airplane) entered the flare
+    with 80 % power; power then went down only with the height left, the turbulence held
+    the airplane off, and it flew past the runway's end without touching down. The throttle
+    now closes within three flare time constants whatever the height, and it lands."""
+    from terminal_sim_ros.study import load_sweep
+    from terminal_sim_ros.study import monte_carlo as MC
+    case = next(c for c in MC.expand(load_sweep('monte_carlo'))
+                if c['case_id'] == 's20240601_i0012')
+    r = run_scenario(_mc_case('s20240601_i0012'))
+    s = r.summary
+    t_flare = next(m['time_s'] for m in s['pilot_modes'] if m['mode'] == 'flare')
+    t = r.history.time_s
+    late = (t > t_flare + 3.0 * case['flare_time_constant_s'] + 0.05) \
+        & (t < s['touchdown']['time_s'])
+    assert np.any(late)
+    assert np.all(r.history.act[late, L.A_THROTTLE] == 0.0)
+    assert r.history.act[t < t_flare + 0.1, L.A_THROTTLE][-1] > 0.5
+    assert 0.0 < s['touchdown']['x_m'] < 1500.0 and s['stopped']
+
+
+def test_the_rollout_eases_the_aft_elevator_before_the_nose_wheel_lifts_off() -> None:
+    """crosswind_crab: the rollout's aft elevator (-12 deg) alone lifts the nose wheel at
+    28 m/s and the airplane flies off again (back to the flare, a second touchdown); the
+    pitch loop on the nose-lift pitch eases it and the airplane stays on its wheels."""
+    from terminal_sim_ros.scenario import load_scenario
+    scn = load_scenario('crosswind_crab')
+    on = run_scenario(scn)
+    off = run_scenario(_with_pilot(scn, 'rollout', nose_lift_pitch_rad=np.radians(20.0)))
+
+    def after_rollout(r):  # type: ignore[no-untyped-def]
+        modes = [m['mode'] for m in r.summary['pilot_modes']]
+        return modes[modes.index('rollout'):]
+
+    assert 'flare' in after_rollout(off) and off.summary['bounces'] >= 1
+    assert after_rollout(on) == ['rollout', 'stopped'] and on.summary['bounces'] == 0
+    t_roll = next(m['time_s'] for m in on.summary['pilot_modes'] if m['mode'] == 'rollout')
+    pitch = np.degrees(on.history.x[on.history.time_s > t_roll, 7])
+    assert pitch.max() < 3.0        # the nose-wheel skip after the derotation: 2.3 deg
