@@ -14,6 +14,8 @@ validated on load; errors name the file and the key.
 
 from __future__ import annotations
 
+import hashlib
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -254,8 +256,30 @@ def _read_term(sec: Section) -> AeroTerm:
     return AeroTerm(coefficient, name, multiplier, table)
 
 
+_LOADED: dict[tuple[str, str], AeroDatabase] = {}
+"""Databases read in this process, by resolved path and content digest."""
+
+
 def load_aero_database(path: str | Path) -> AeroDatabase:
-    """Read and validate an aerodynamic database file."""
+    """Read and validate an aerodynamic database file.
+
+    A file this process has read before with the same content (its digest) gives the same
+    immutable database again without parsing: the Navion's lattice database is 0.6 MB of
+    YAML, about 0.3 s to parse, and a sweep or a node graph loads its airplane many times."""
+    try:
+        digest = hashlib.blake2b(Path(path).read_bytes(), digest_size=16).hexdigest()
+        key: tuple[str, str] | None = (os.path.realpath(path), digest)
+    except OSError:
+        key = None                      # load_versioned reports the unreadable file
+    if key is not None and key in _LOADED:
+        return _LOADED[key]
+    db = _read_aero_database(path)
+    if key is not None:
+        _LOADED[key] = db
+    return db
+
+
+def _read_aero_database(path: str | Path) -> AeroDatabase:
     sec = load_versioned(path, SCHEMA_VERSION)
     name = sec.get_str('name')
     description = sec.get_str('description', '')

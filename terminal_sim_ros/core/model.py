@@ -272,18 +272,27 @@ def _term_sums(af: Arr, ai: IArr) -> None:
         w1 = af[U(L.AF_WEIGHTS + a1)]
         w2 = af[U(L.AF_WEIGHTS + a2)]
         w3 = af[U(L.AF_WEIGHTS + a3)]
-        value = 0.0
-        for c in range(16):
-            b0 = c & 1
-            b1 = (c >> 1) & 1
-            b2 = (c >> 2) & 1
-            b3 = (c >> 3) & 1
-            if (b0 > d0) or (b1 > d1) or (b2 > d2) or (b3 > d3):
-                continue
-            off = voff + (((i0 + b0) * n1 + i1 + b1) * n2 + i2 + b2) * n3 + i3 + b3
-            weight = ((w0 if b0 else 1.0 - w0) * (w1 if b1 else 1.0 - w1)
-                      * (w2 if b2 else 1.0 - w2) * (w3 if b3 else 1.0 - w3))
-            value += weight * af[U(off)]
+        # unrolled: two trilinear blocks (axis 0 low and high), then along axis 0; a
+        # step d of 0 (an axis of one breakpoint) reads the same value twice
+        s2 = n3 * d2
+        s1 = n2 * n3 * d1
+        s0 = n1 * n2 * n3 * d0
+        o = voff + ((i0 * n1 + i1) * n2 + i2) * n3 + i3
+        u3 = 1.0 - w3
+        u2 = 1.0 - w2
+        u1 = 1.0 - w1
+        c00 = af[U(o)] * u3 + af[U(o + d3)] * w3
+        c01 = af[U(o + s2)] * u3 + af[U(o + s2 + d3)] * w3
+        c10 = af[U(o + s1)] * u3 + af[U(o + s1 + d3)] * w3
+        c11 = af[U(o + s1 + s2)] * u3 + af[U(o + s1 + s2 + d3)] * w3
+        lo = (c00 * u2 + c01 * w2) * u1 + (c10 * u2 + c11 * w2) * w1
+        o += s0
+        c00 = af[U(o)] * u3 + af[U(o + d3)] * w3
+        c01 = af[U(o + s2)] * u3 + af[U(o + s2 + d3)] * w3
+        c10 = af[U(o + s1)] * u3 + af[U(o + s1 + d3)] * w3
+        c11 = af[U(o + s1 + s2)] * u3 + af[U(o + s1 + s2 + d3)] * w3
+        hi = (c00 * u2 + c01 * w2) * u1 + (c10 * u2 + c11 * w2) * w1
+        value = lo * (1.0 - w0) + hi * w0
         af[U(o_tv + t)] = value
     o_out = ai[L.AI_SUMS]
     k = ai[L.AI_BY_SLOT]

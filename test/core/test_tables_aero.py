@@ -193,6 +193,24 @@ def test_the_minimal_database_loads(tmp_path: Path) -> None:
     assert db.evaluate(alpha_rad=0.1)['CL'] == pytest.approx(0.4)
 
 
+def test_a_database_read_again_is_not_parsed_again_unless_it_changed(tmp_path: Path
+                                                                       ) -> None:
+    """The same file with the same content gives the same database object; a changed file
+    (even at the same size) is read afresh; a bad file is an error every time."""
+    path = _write(tmp_path, _GOOD)
+    first = load_aero_database(path)
+    assert load_aero_database(path) is first
+    text = path.read_text(encoding='utf-8').replace('0.8', '0.9')   # same size
+    path.write_text(text, encoding='utf-8')
+    again = load_aero_database(path)
+    assert again is not first
+    assert again.evaluate(alpha_rad=0.1)['CL'] == pytest.approx(0.45)
+    path.write_text(text.replace('name:', 'nmae:'), encoding='utf-8')
+    for _ in range(2):
+        with pytest.raises(ConfigError):
+            load_aero_database(path)
+
+
 @pytest.mark.parametrize(('change', 'key'), [
     ({'terms': [_term(axes=['gamma_rad'], breakpoints={'gamma_rad': [0.0, 1.0, 2.0]})]},
      'terms[0].axes[0]'),
