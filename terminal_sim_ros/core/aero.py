@@ -190,9 +190,15 @@ def pack_aero_arrays(meta: IArr, bp: FArr, vals: FArr, tabax: IArr, axmeta: IArr
         else:
             ai[r + L.TR_SLOT] = term_coef[t]
             ai[r + L.TR_MULTIPLIER] = term_mult[t]
+    # terms by their count of axes, and within it by their axes, so that a run of terms on
+    # the same axes shares the located offset and weights (TR_SAME_AXES)
     dims = [int(meta[t, 0]) for t in range(n_terms)]
-    order = sorted(range(n_terms), key=lambda t: dims[t])
+    axes_of = [tuple(int(tabax[t, k]) for k in range(dims[t])) for t in range(n_terms)]
+    order = sorted(range(n_terms), key=lambda t: (dims[t], axes_of[t], t))
     ai[o_order:o_by_slot] = order
+    for before, t in zip(order[:-1], order[1:]):
+        if dims[t] == dims[before] and axes_of[t] == axes_of[before]:
+            ai[o_terms + L.TERM_WIDTH * t + L.TR_SAME_AXES] = 1
     for d in range(MAX_DIMS + 1):
         ai[L.AI_N_BY_DIMS + d] = dims.count(d)
     k = o_by_slot

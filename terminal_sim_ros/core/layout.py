@@ -107,7 +107,8 @@ TR_LENGTHS = 6           # 6..9
 TR_STEPS = 10            # 10..13
 TR_SLOT = 14
 TR_MULTIPLIER = 15
-TERM_WIDTH = 16
+TR_SAME_AXES = 16         # 1: the same axes as the term before it in AI_ORDER
+TERM_WIDTH = 17
 
 # --- parameters P (scalars) ------------------------------------------------------------------
 P_MASS_KG = 0

@@ -220,67 +220,78 @@ def _term_sums(af: Arr, ai: IArr) -> None:
         s0 = n1 * d0
         af[U(o_tv + t)] = ((af[U(o)] * (1.0 - w1) + af[U(o + d1)] * w1) * (1.0 - w0)
                            + (af[U(o + s0)] * (1.0 - w1) + af[U(o + s0 + d1)] * w1) * w0)
+    # three and four axes: the terms are ordered by their axes, and a term on the axes of
+    # the one before (TR_SAME_AXES) reuses its offset within the block and its weights
+    base = 0
+    s0 = 0
+    s1 = 0
+    s2 = 0
+    d2 = 0
+    d3 = 0
+    u0 = 1.0
+    u1 = 1.0
+    u2 = 1.0
+    u3 = 1.0
+    w0 = 0.0
+    w1 = 0.0
+    w2 = 0.0
+    w3 = 0.0
     for _ in range(ai[L.AI_N_BY_DIMS + 3]):
         t = ai[U(j)]
         j += 1
         r = o_rows + L.TERM_WIDTH * t
-        voff = ai[U(r + L.TR_VALUES)]
-        a0 = ai[U(r + L.TR_AXES)]
-        a1 = ai[U(r + L.TR_AXES + 1)]
-        a2 = ai[U(r + L.TR_AXES + 2)]
-        n1 = ai[U(r + L.TR_LENGTHS + 1)]
-        n2 = ai[U(r + L.TR_LENGTHS + 2)]
-        d0 = ai[U(r + L.TR_STEPS)]
-        d1 = ai[U(r + L.TR_STEPS + 1)]
-        d2 = ai[U(r + L.TR_STEPS + 2)]
-        i0 = ai[U(L.AI_INDICES + a0)]
-        i1 = ai[U(L.AI_INDICES + a1)]
-        i2 = ai[U(L.AI_INDICES + a2)]
-        w0 = af[U(L.AF_WEIGHTS + a0)]
-        w1 = af[U(L.AF_WEIGHTS + a1)]
-        w2 = af[U(L.AF_WEIGHTS + a2)]
-        s1 = n2 * d1
-        s0 = n1 * n2 * d0
-        o = voff + (i0 * n1 + i1) * n2 + i2
-        c00 = af[U(o)] * (1.0 - w2) + af[U(o + d2)] * w2
-        c01 = af[U(o + s1)] * (1.0 - w2) + af[U(o + s1 + d2)] * w2
-        c10 = af[U(o + s0)] * (1.0 - w2) + af[U(o + s0 + d2)] * w2
-        c11 = af[U(o + s0 + s1)] * (1.0 - w2) + af[U(o + s0 + s1 + d2)] * w2
-        af[U(o_tv + t)] = ((c00 * (1.0 - w1) + c01 * w1) * (1.0 - w0)
-                           + (c10 * (1.0 - w1) + c11 * w1) * w0)
+        if ai[U(r + L.TR_SAME_AXES)] == 0:
+            a0 = ai[U(r + L.TR_AXES)]
+            a1 = ai[U(r + L.TR_AXES + 1)]
+            a2 = ai[U(r + L.TR_AXES + 2)]
+            n1 = ai[U(r + L.TR_LENGTHS + 1)]
+            n2 = ai[U(r + L.TR_LENGTHS + 2)]
+            d2 = ai[U(r + L.TR_STEPS + 2)]
+            s1 = n2 * ai[U(r + L.TR_STEPS + 1)]
+            s0 = n1 * n2 * ai[U(r + L.TR_STEPS)]
+            base = (ai[U(L.AI_INDICES + a0)] * n1 + ai[U(L.AI_INDICES + a1)]) * n2 \
+                + ai[U(L.AI_INDICES + a2)]
+            w0 = af[U(L.AF_WEIGHTS + a0)]
+            w1 = af[U(L.AF_WEIGHTS + a1)]
+            w2 = af[U(L.AF_WEIGHTS + a2)]
+            u0 = 1.0 - w0
+            u1 = 1.0 - w1
+            u2 = 1.0 - w2
+        o = ai[U(r + L.TR_VALUES)] + base
+        c00 = af[U(o)] * u2 + af[U(o + d2)] * w2
+        c01 = af[U(o + s1)] * u2 + af[U(o + s1 + d2)] * w2
+        c10 = af[U(o + s0)] * u2 + af[U(o + s0 + d2)] * w2
+        c11 = af[U(o + s0 + s1)] * u2 + af[U(o + s0 + s1 + d2)] * w2
+        af[U(o_tv + t)] = (c00 * u1 + c01 * w1) * u0 + (c10 * u1 + c11 * w1) * w0
     for _ in range(ai[L.AI_N_BY_DIMS + 4]):
         t = ai[U(j)]
         j += 1
         r = o_rows + L.TERM_WIDTH * t
-        voff = ai[U(r + L.TR_VALUES)]
-        a0 = ai[U(r + L.TR_AXES)]
-        a1 = ai[U(r + L.TR_AXES + 1)]
-        a2 = ai[U(r + L.TR_AXES + 2)]
-        a3 = ai[U(r + L.TR_AXES + 3)]
-        n1 = ai[U(r + L.TR_LENGTHS + 1)]
-        n2 = ai[U(r + L.TR_LENGTHS + 2)]
-        n3 = ai[U(r + L.TR_LENGTHS + 3)]
-        d0 = ai[U(r + L.TR_STEPS)]
-        d1 = ai[U(r + L.TR_STEPS + 1)]
-        d2 = ai[U(r + L.TR_STEPS + 2)]
-        d3 = ai[U(r + L.TR_STEPS + 3)]
-        i0 = ai[U(L.AI_INDICES + a0)]
-        i1 = ai[U(L.AI_INDICES + a1)]
-        i2 = ai[U(L.AI_INDICES + a2)]
-        i3 = ai[U(L.AI_INDICES + a3)]
-        w0 = af[U(L.AF_WEIGHTS + a0)]
-        w1 = af[U(L.AF_WEIGHTS + a1)]
-        w2 = af[U(L.AF_WEIGHTS + a2)]
-        w3 = af[U(L.AF_WEIGHTS + a3)]
-        # unrolled: two trilinear blocks (axis 0 low and high), then along axis 0; a
-        # step d of 0 (an axis of one breakpoint) reads the same value twice
-        s2 = n3 * d2
-        s1 = n2 * n3 * d1
-        s0 = n1 * n2 * n3 * d0
-        o = voff + ((i0 * n1 + i1) * n2 + i2) * n3 + i3
-        u3 = 1.0 - w3
-        u2 = 1.0 - w2
-        u1 = 1.0 - w1
+        if ai[U(r + L.TR_SAME_AXES)] == 0:
+            a0 = ai[U(r + L.TR_AXES)]
+            a1 = ai[U(r + L.TR_AXES + 1)]
+            a2 = ai[U(r + L.TR_AXES + 2)]
+            a3 = ai[U(r + L.TR_AXES + 3)]
+            n1 = ai[U(r + L.TR_LENGTHS + 1)]
+            n2 = ai[U(r + L.TR_LENGTHS + 2)]
+            n3 = ai[U(r + L.TR_LENGTHS + 3)]
+            d3 = ai[U(r + L.TR_STEPS + 3)]
+            s2 = n3 * ai[U(r + L.TR_STEPS + 2)]
+            s1 = n2 * n3 * ai[U(r + L.TR_STEPS + 1)]
+            s0 = n1 * n2 * n3 * ai[U(r + L.TR_STEPS)]
+            base = ((ai[U(L.AI_INDICES + a0)] * n1 + ai[U(L.AI_INDICES + a1)]) * n2
+                    + ai[U(L.AI_INDICES + a2)]) * n3 + ai[U(L.AI_INDICES + a3)]
+            w0 = af[U(L.AF_WEIGHTS + a0)]
+            w1 = af[U(L.AF_WEIGHTS + a1)]
+            w2 = af[U(L.AF_WEIGHTS + a2)]
+            w3 = af[U(L.AF_WEIGHTS + a3)]
+            u0 = 1.0 - w0
+            u1 = 1.0 - w1
+            u2 = 1.0 - w2
+            u3 = 1.0 - w3
+        # two trilinear blocks (axis 0 low and high), then along axis 0; a step of 0 (an
+        # axis of one breakpoint) reads the same value twice
+        o = ai[U(r + L.TR_VALUES)] + base
         c00 = af[U(o)] * u3 + af[U(o + d3)] * w3
         c01 = af[U(o + s2)] * u3 + af[U(o + s2 + d3)] * w3
         c10 = af[U(o + s1)] * u3 + af[U(o + s1 + d3)] * w3
@@ -292,8 +303,7 @@ def _term_sums(af: Arr, ai: IArr) -> None:
         c10 = af[U(o + s1)] * u3 + af[U(o + s1 + d3)] * w3
         c11 = af[U(o + s1 + s2)] * u3 + af[U(o + s1 + s2 + d3)] * w3
         hi = (c00 * u2 + c01 * w2) * u1 + (c10 * u2 + c11 * w2) * w1
-        value = lo * (1.0 - w0) + hi * w0
-        af[U(o_tv + t)] = value
+        af[U(o_tv + t)] = lo * u0 + hi * w0
     o_out = ai[L.AI_SUMS]
     k = ai[L.AI_BY_SLOT]
     for slot in range(2 * L.N_COEF):
