@@ -29,7 +29,19 @@ from terminal_sim_ros.core.simulation import History
 
 
 def _interp(t: float, times: np.ndarray, values: np.ndarray) -> float:
-    return float(np.interp(t, times, values))
+    """``np.interp(t, times, values)`` (the same formula, clamped at the ends) from the two
+    samples around ``t`` only: a history column is a strided view of thousands of rows, and
+    a summary interpolates a dozen of them."""
+    n = times.shape[0]
+    k = int(np.searchsorted(times, t, side='right'))
+    if k <= 0:
+        return float(values[0])
+    if k >= n:
+        return float(values[n - 1])
+    t0, t1 = times[k - 1], times[k]
+    v0 = values[k - 1]
+    slope = (values[k] - v0) / (t1 - t0)
+    return float(slope * (t - t0) + v0)
 
 
 def main_legs(leg_names: tuple[str, ...]) -> tuple[str, ...]:

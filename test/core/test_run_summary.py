@@ -36,3 +36,17 @@ def test_history_buffers_are_per_thread() -> None:
     t.join()
     assert not np.shares_memory(mine, theirs[0])
     assert np.shares_memory(mine, _history_rows(5, 3))      # reused in the same thread
+
+
+def test_the_summary_interpolation_equals_numpy_interp() -> None:
+    """The summary's two-sample interpolation gives np.interp's value bit for bit, at the
+    samples, between them and beyond both ends (clamped)."""
+    import numpy as np
+
+    from terminal_sim_ros.core.metrics import _interp
+    rng = np.random.default_rng(1)
+    t = np.cumsum(rng.uniform(0.001, 0.01, 5000))
+    v = rng.normal(size=5000)
+    xs = np.concatenate([rng.uniform(t[0] - 1.0, t[-1] + 1.0, 20000), t[:50], t[-5:]])
+    for x in xs:
+        assert _interp(float(x), t, v) == float(np.interp(x, t, v))
