@@ -211,8 +211,9 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
         if not todo:
             pass
         elif scheduler is None and workers == 1:
-            for case in todo:
-                finish(run_case(case))
+            with one_blas_thread():
+                for case in todo:
+                    finish(run_case(case))
         else:
             _run_dask(todo, finish, run_case, scheduler=scheduler, workers=workers,
                       mc=isinstance(spec, MonteCarloSpec), start_method=start_method)
@@ -230,6 +231,13 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
 
 
 START_METHODS = ('fork', 'spawn', 'forkserver')
+WORKER_CONFIG = {
+    'distributed.worker.profile.enabled': False,
+    'distributed.admin.tick.interval': '200ms',
+}
+"""Dask settings of the local cluster's workers: a case holds the GIL for tens of ms in
+compiled code, so the statistical profiler (a stack sample every 10 ms) and the event-loop
+tick (every 20 ms) only queue up for it; neither is read by a sweep."""
 
 
 def default_start_method() -> str:
@@ -255,7 +263,11 @@ def local_cluster(workers: int, start_method: str | None = None) -> Any:
     if method not in START_METHODS:
         raise SweepError(f'start method must be one of {", ".join(START_METHODS)}, '
                          f'got {method!r}')
-    with dask.config.set({'distributed.worker.multiprocessing-method': method}):
+    # BLAS on one thread in the workers: spawned ones get it from Dask's pre-spawn
+    # environment (OPENBLAS_NUM_THREADS=1 ...), forked ones inherit it from this process,
+    # whose thread pools are limited while they start (and restored after)
+    with dask.config.set({'distributed.worker.multiprocessing-method': method,
+                          **WORKER_CONFIG}), one_blas_thread():
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                             host=LOOPBACK, dashboard_address=None, protocol='tcp')
 
@@ -282,9 +294,23 @@ def batch_size(cases: int, workers: int) -> int:
     return max(1, min(MAX_BATCH, cases // (4 * max(1, workers))))
 
 
+def one_blas_thread() -> Any:
+    """A context in which BLAS (OpenBLAS, under numpy's linear algebra) runs one thread.
+
+    A case's linear algebra is a few 2 x 2 and 12 x 12 systems; after each, a multithreaded
+    OpenBLAS keeps its idle threads spinning, and those compete with the cases for the
+    cores: on this 2-core machine a forked Dask worker ran a sweep's landings 40-90 % slower
+    than the same process without Dask (bench/bench_sweep.py). threadpoolctl limits the
+    thread pools of the BLAS libraries loaded in this process, and restores them on exit."""
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(1)
+
+
 def run_batch(run_case: Any, cases: list[Case]) -> list[Row]:
-    """Run several cases in one task (a worker's unit of work); rows in case order."""
-    return [run_case(case) for case in cases]
+    """Run several cases in one task (a worker's unit of work), BLAS on one thread; rows in
+    case order."""
+    with one_blas_thread():
+        return [run_case(case) for case in cases]
 
 
 def warm_worker() -> float:
