@@ -505,6 +505,9 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
     elif mode == MODE_ROLLOUT or mode == MODE_ABORT:
         if all_wheels and vg < pp[P.PP_V_STOP]:
             mode = _enter(ps, MODE_STOPPED, t)
+            # stopped: the elevator stays where the rollout's pitch loop left it (the aft
+            # limit it was eased from can rock an airplane with an aft CG onto its tail)
+            ps[P.PS_ELEV_CMD] = act[L.A_ELEVATOR_RAD]
     elif mode == MODE_TAKEOFF_ROLL:
         if airspeed >= pp[P.PP_V_ROTATE]:
             mode = _enter(ps, MODE_ROTATION, t)
@@ -654,10 +657,12 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
     elif mode == MODE_STOPPED:
         cmd[L.A_THROTTLE] = 0.0
         cmd[L.A_ELEVATOR_RAD] = ps[P.PS_ELEV_CMD]
-        ps[P.PS_BRAKE] = 1.0
+        # parking brake, applied at the brake rate (at once it rocks the airplane back on
+        # its nose strut's rebound, onto the tail with an aft CG)
+        ps[P.PS_BRAKE] = _toward(ps[P.PS_BRAKE], 1.0, pp[P.PP_BRAKE_RATE] * dt)
         cmd[L.A_STEER_RAD] = 0.0
-        cmd[L.A_BRAKE_LEFT] = 1.0
-        cmd[L.A_BRAKE_RIGHT] = 1.0
+        cmd[L.A_BRAKE_LEFT] = ps[P.PS_BRAKE]
+        cmd[L.A_BRAKE_RIGHT] = ps[P.PS_BRAKE]
         return mode
     elif mode == MODE_TAKEOFF_ROLL or mode == MODE_ROTATION:
         ps[P.PS_THR_CMD] = _toward(ps[P.PS_THR_CMD], pp[P.PP_THR_TO],

@@ -203,3 +203,20 @@ def test_the_rollout_eases_the_aft_elevator_before_the_nose_wheel_lifts_off() ->
     t_roll = next(m['time_s'] for m in on.summary['pilot_modes'] if m['mode'] == 'rollout')
     pitch = np.degrees(on.history.x[on.history.time_s > t_roll, 7])
     assert pitch.max() < 3.0        # the nose-wheel skip after the derotation: 2.3 deg
+
+
+def test_once_stopped_the_elevator_stays_and_the_brakes_come_on_at_their_rate() -> None:
+    """Monte Carlo case i0044 (CG 0.066 m aft): the stop used to put the elevator back to
+    the full rollout value and the brakes on at once, and the airplane rocked back onto its
+    tail; now the elevator stays where the rollout's pitch loop had it, the brakes rise at
+    the brake rate, and nothing strikes."""
+    r = run_scenario(_mc_case('s20240601_i0044'))
+    s = r.summary
+    t = r.history.time_s
+    after = t >= s['stop_time_s'] + 0.05
+    elev = r.history.act[after, L.A_ELEVATOR_RAD]
+    assert np.ptp(elev) < 1e-3
+    brake = r.history.act[after, L.A_BRAKE_LEFT]
+    assert brake[0] < 0.5 and np.all(np.diff(brake) >= -1e-12)
+    assert np.max(np.diff(brake)) <= 0.5 * r.dt_s * 1.5     # the 0.5 /s brake rate, at most
+    assert s['strikes'] == []
