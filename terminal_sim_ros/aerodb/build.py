@@ -314,7 +314,53 @@ def static_tables(geom: Geometry, res: SweepResult, solver: LatticeSolver) -> St
                 cl_att_all[:, j, ih, im] = cl_v[:, j]
                 cdi_all[:, j, ih, im] = cdi[:, j]
                 cmf_all[:, j, ih, im] = cmf_s[:, j]
-    return StaticTables(a_s, cl, cd, cm, cl_att_all, cdi_all, cmf_all, cd0, stall, cl_hi)
+    return reversed_flow(StaticTables(a_s, cl, cd, cm, cl_att_all, cdi_all, cmf_all, cd0,
+                                      stall, cl_hi), st.post_stall_lift)
+
+
+REVERSED_FLOW_DEG = (120.0, 150.0, 180.0)
+"""Angles of attack the static tables gain beyond +-90 deg (flow from behind)."""
+
+
+def reversed_flow(stat: StaticTables, lift_amplitude: float) -> StaticTables:
+    """The static tables continued from +-90 deg to +-180 deg of angle of attack.
+
+    A parked or taxiing airplane in a gust from behind sees the flow at 120-180 deg; held at
+    the +-90 deg values (the table's clamped ends), a tailwind acts as a broadside flow from
+    above or below, with the broadside pitching moment. Beyond +-90 deg: the flat-plate lift
+    ``A_L sin 2 alpha`` continued (Hoerner, *Fluid-Dynamic Lift*, ch. 4), the drag between
+    the broadside value and the zero-alpha one as ``sin^2`` / ``cos^2``, and the broadside
+    pitching moment scaled by ``|sin alpha|`` (the share of the normal force; zero in a wind
+    straight from behind). The attached-flow parts (diagnostics) keep their +-90 deg values.
+    """
+    a = stat.alpha_rad
+    if abs(a[0] + 0.5 * np.pi) > 1e-9 or abs(a[-1] - 0.5 * np.pi) > 1e-9:
+        return stat                            # the static axis does not end at +-90 deg
+    ext = np.radians(np.array(REVERSED_FLOW_DEG))
+    lo, hi = -ext[::-1], ext
+    alpha = np.concatenate([lo, a, hi])
+    i0 = int(np.argmin(np.abs(a)))             # the zero-alpha breakpoint's drag
+
+    def side(values: FArr, edge: int, alpha_ext: FArr, kind: str) -> FArr:
+        shape = (len(alpha_ext),) + (1,) * (values.ndim - 1)
+        s_ext = np.sin(alpha_ext).reshape(shape)
+        if kind == 'cl':
+            cl_fp = (lift_amplitude * np.sin(2.0 * alpha_ext)).reshape(shape)
+            return np.broadcast_to(cl_fp, (len(alpha_ext),) + values.shape[1:]).copy()
+        if kind == 'cd':
+            return values[i0][None] * (1.0 - s_ext ** 2) + values[edge][None] * s_ext ** 2
+        if kind == 'cm':
+            return values[edge][None] * np.abs(s_ext)
+        return np.repeat(values[edge][None], len(alpha_ext), axis=0)
+
+    def extend(values: FArr, kind: str) -> FArr:
+        return np.concatenate([side(values, 0, lo, kind), values,
+                               side(values, -1, hi, kind)], axis=0)
+
+    return StaticTables(alpha, extend(stat.cl, 'cl'), extend(stat.cd, 'cd'),
+                        extend(stat.cm, 'cm'), extend(stat.cl_attached, ''),
+                        extend(stat.cd_induced, ''), extend(stat.cm_fuselage, ''), stat.cd0,
+                        stat.stall_alpha_rad, stat.cl_max)
 
 
 def derivative_tables(geom: Geometry, res: SweepResult) -> dict[str, FArr]:

@@ -185,3 +185,22 @@ def test_core_landing_scenarios_run_on_it(db) -> None:
         assert max(res.summary['gear'][m]['max_vertical_n'] for m in ('left', 'right')) > 1e3
         pitch[name] = td['pitch_deg']
     assert pitch['calm_no_flare'] < pitch['calm_no_flare_no_ground_effect'] - 1.0
+
+
+def test_reversed_flow_continues_the_flat_plate_to_180_deg(db) -> None:
+    """Beyond +-90 deg of angle of attack (a gust from behind a parked airplane) the static
+    tables go on to +-180 deg: continuous at +-90 deg, no lift and no pitching moment in a
+    wind straight from behind, where the drag is the zero-alpha drag, and the broadside
+    moment shrinking with the normal force (|sin alpha|) in between."""
+    kw = dict(flap_rad=30.0 * DEG, hb=0.15, mach=0.1)
+    at = {a: db.evaluate(alpha_rad=a * DEG, **kw) for a in (-180.0, -163.0, -90.0, -89.9, 0.0,
+                                                             89.9, 90.0, 180.0)}
+    assert db.terms[0].table.breakpoints[0][0] == pytest.approx(-np.pi)
+    for a in (-180.0, 180.0):
+        assert at[a]['CL'] == pytest.approx(0.0, abs=1e-9)   # the file's 12 digits
+        assert at[a]['Cm'] == pytest.approx(0.0, abs=1e-9)
+        assert at[a]['CD'] == pytest.approx(at[0.0]['CD'], rel=1e-9)
+    for a, b in ((-90.0, -89.9), (90.0, 89.9)):
+        assert at[a]['Cm'] == pytest.approx(at[b]['Cm'], abs=0.02)
+    assert 0.0 < at[-163.0]['Cm'] < 0.5 * at[-90.0]['Cm']
+    assert at[-163.0]['CL'] > 0.0          # normal force down: the flow comes from above
