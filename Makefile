@@ -46,7 +46,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) bench/bench_step.py
 
-# regenerate the shipped aero databases: classic (default) and vortex lattice
+# regenerate the shipped aero databases: classic and vortex lattice (the default)
 aero-db: $(STAMP)
 	$(PY) -m terminal_sim_ros.aerodb.classic
 	$(VENV)/bin/terminal-sim aero build navion --out config/aircraft/navion_vlm_aero.yaml

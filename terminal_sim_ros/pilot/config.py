@@ -163,7 +163,7 @@ class Rollout:
     elevator_rad: float = -12.0 * DEG          # elevator on the roll (negative: aft, keeps
     elevator_rate_radps: float = 5.0 * DEG     # the braking load off the nose strut)
     # pitch the rollout's pitch loop holds at most: below it the elevator stays at the aft
-    # value, above it (the nose wheel lifting off; the Navion sits at 1.1 deg at rest) the
+    # value, above it (the nose wheel lifting off; the Navion sits at 1.4 deg at rest) the
     # loop eases the elevator forward, to neutral at most, with pitch-rate damping
     nose_lift_pitch_rad: float = 0.0 * DEG
     centerline_time_constant_s: float = 3.0    # T of the lateral-speed command
