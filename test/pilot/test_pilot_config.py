@@ -74,6 +74,8 @@ def test_every_group_and_degree_keys_are_read() -> None:
     ('    flare: {min_height_m: 5.0, max_height_m: 3.0}', 'controls.pilot.flare.max_height_m'),
     ('    takeoff: {abort_at_speed_mps: -3.0}', 'controls.pilot.takeoff.abort_at_speed_mps'),
     ('    approach: {glide_path_deg: not-a-number}', 'controls.pilot.approach.glide_path_deg'),
+    ('    rollout: {nose_lift_pitch_deg: 45.0}', 'controls.pilot.rollout.nose_lift_pitch_deg'),
+    ('    rollout: {nose_lift_pitch_deg: .nan}', 'controls.pilot.rollout.nose_lift_pitch_deg'),
 ])
 def test_bad_values_are_errors_naming_file_and_key(tmp_path: Path, pilot: str,
                                                    key: str) -> None:
