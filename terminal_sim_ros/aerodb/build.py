@@ -53,8 +53,8 @@ from terminal_sim_ros.aerodb.vlm import (
     CONTROLS,
     PARAMS,
     LatticeSolver,
-    single_threaded_blas,
 )
+from terminal_sim_ros.blas import one_blas_thread
 from terminal_sim_ros.core.aero import AeroDatabase, AeroReference, AeroTerm, aero_database_to_yaml
 from terminal_sim_ros.core.tables import Table
 
@@ -106,7 +106,7 @@ def make_solver(geom: Geometry) -> LatticeSolver:
 
 
 def _init_worker(geom: Geometry) -> None:
-    single_threaded_blas()
+    one_blas_thread()                           # for the rest of the worker's life
     _WORKER['solver'] = make_solver(geom)
 
 
@@ -171,13 +171,12 @@ def run_sweep(geom: Geometry, jobs: int = 1, progress: Progress | None = None
     if progress:
         progress(0, len(tasks))
     if jobs <= 1:
-        with_limit = single_threaded_blas()
+        one_blas_thread()                       # for the rest of this process
         solver = make_solver(geom)
         for n, (ih, im, h, m, a, f) in enumerate(tasks):
             results[(ih, im)] = solve_column(solver, h, m, a, f)
             if progress:
                 progress(n + 1, len(tasks))
-        del with_limit
     else:
         ctx = mp.get_context('spawn')
         with ctx.Pool(jobs, initializer=_init_worker, initargs=(geom,)) as pool:

@@ -223,20 +223,6 @@ def _normal_wash(w: FArr, nrm: FArr) -> FArr:
     return np.asarray(w[0] * nrm[:, 0:1] + w[1] * nrm[:, 1:2] + w[2] * nrm[:, 2:3])
 
 
-def single_threaded_blas() -> object:
-    """Limit BLAS to one thread (threadpoolctl), returning the limiter (or None).
-
-    The lattice matrices are small: a multithreaded BLAS spends more time spinning its
-    threads (which then compete with the process's own work on a 2-core machine) than it
-    saves; the build runs one process per core instead.
-    """
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:   # optional: only slower without it
-        return None
-    return threadpool_limits(1)
-
-
 @dataclass(frozen=True)
 class PointSolution:
     """One solve (one placement, Mach and flap setting), coefficients per unit dynamic

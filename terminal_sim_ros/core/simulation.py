@@ -225,8 +225,9 @@ _PACKED: dict[tuple[int, int], tuple[object, object, PackedAero]] = {}
 def packed_aero_of(aircraft: Aircraft) -> PackedAero:
     """The aero database and propeller of ``aircraft`` packed for the hot path, once per
     database and engine object (a sweep builds a simulation per case, and twice per case
-    with the trim, from the same loaded database). The packed arrays are shared: the hot
-    path only reads them."""
+    with the trim, from the same loaded database). The packed tables are shared; each
+    simulation takes its own copy of the two flat arrays (``PackedAero.as_tuple``), whose
+    scratch part the hot path writes."""
     db, engine = aircraft.aero, aircraft.engine
     key = (id(db), id(engine))
     hit = _PACKED.get(key)

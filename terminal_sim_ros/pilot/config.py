@@ -68,7 +68,8 @@ class Gains:
     schedule_min: float = 0.4              # bounds of the q_ref / q gain factor
     schedule_max: float = 3.0
     # angle-of-attack protection in the air: the pitch command never asks for more than
-    # this alpha (the Navion database stalls at about 17.7 deg, flaps up or down)
+    # this alpha (the lattice database reaches CLmax at 14 deg clean and 15 deg with 30 deg
+    # of flap in free air, 12 / 14 deg at h/b 0.1; the classic one at about 17.7 deg)
     max_alpha_rad: float = 14.0 * DEG
 
 
@@ -123,10 +124,11 @@ class Flare:
     Sink command ``-(h / tau) - touchdown_sink`` on the main-wheel height h; it starts at
     ``h = tau (sink - touchdown_sink)`` (within the bounds), so the command is continuous
     and the flare height scales with the sink rate. Power goes to idle over the flare in
-    proportion to the height left, and over three time constants at the latest. Above ``float_speed_mps`` the airplane holds off at
-    ``float_height_m`` while the speed bleeds (blended over ``float_speed_band_mps``). The
-    pitch and flight-path loops lag the command by about 0.2 m/s of sink at contact, so
-    the measured touchdown sink is about ``touchdown_sink_mps + 0.2``.
+    proportion to the height left, and over three time constants at the latest. Above
+    ``float_speed_mps`` the airplane holds off at ``float_height_m`` while the speed bleeds
+    (blended over ``float_speed_band_mps``). The pitch and flight-path loops lag the command
+    by about 0.2 m/s of sink at contact, so the measured touchdown sink is about
+    ``touchdown_sink_mps + 0.2``.
     """
 
     time_constant_s: float = 2.2

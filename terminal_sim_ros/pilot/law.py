@@ -87,9 +87,6 @@ MODE_NAMES: dict[int, str] = {
 }
 
 _PI = math.pi
-NOSE_LOW_FADE_M = 1.0
-"""Height band above the float height over which a fast float's nose-low pitch allowance
-fades out: at the float height the flare keeps its touchdown minimum pitch."""
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -579,10 +576,8 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             hdot_cmd = -(h_main - k * pp[P.PP_H_FLOAT]) / pp[P.PP_TAU_FLARE] \
                 - (1.0 - k) * pp[P.PP_SINK_TD]
             gamma_cmd = math.atan2(hdot_cmd, vgc)
-            # while floating fast the pitch may go below the touchdown minimum, but not in
-            # the last metre above the float height (mains first, never the nose wheel)
-            k_lo = k * _clip((h_main - pp[P.PP_H_FLOAT]) / NOSE_LOW_FADE_M, 0.0, 1.0)
-            th_lo = pp[P.PP_THETA_FLARE_MIN] - k_lo * (pp[P.PP_THETA_FLARE_MIN] + 0.035)
+            # while floating fast the pitch may go below the touchdown minimum
+            th_lo = pp[P.PP_THETA_FLARE_MIN] - k * (pp[P.PP_THETA_FLARE_MIN] + 0.035)
             theta_cmd = _flight_path_pitch(pp, ps, gamma_cmd, gamma, th_lo,
                                            pp[P.PP_THETA_FLARE_MAX], dt)
             # power to idle over the flare (in proportion to the height left, at most at

@@ -138,7 +138,7 @@ PP_FLAP_RETRACT_DELAY = 108  # flaps up this long after nose-wheel contact (< 0:
 PP_T_BOUNCE = 109         # every wheel off this long after a touchdown: a bounce (< 0: never)
 PP_H_BOUNCE = 110         # ... with the mains at least this high (m)
 PP_ALPHA_MAX = 111        # the most angle of attack a pitch command in the air may ask for
-PP_THETA_NOSE_LIFT = 112  # rollout: pitch above which the aft elevator is eased (nose wheel lifting)
+PP_THETA_NOSE_LIFT = 112  # rollout: above this pitch the aft elevator is eased (nose wheel lifting)
 N_PP = 113
 
 # --- pilot state ps -----------------------------------------------------------------------

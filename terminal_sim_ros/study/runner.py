@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
+from terminal_sim_ros.blas import one_blas_thread
 from terminal_sim_ros.study import grid, monte_carlo
 from terminal_sim_ros.study.errors import SweepError
 from terminal_sim_ros.study.grid import COLUMNS, Case, Row
@@ -231,13 +232,6 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
 
 
 START_METHODS = ('fork', 'spawn', 'forkserver')
-WORKER_CONFIG = {
-    'distributed.worker.profile.enabled': False,
-    'distributed.admin.tick.interval': '200ms',
-}
-"""Dask settings of the local cluster's workers: a case holds the GIL for tens of ms in
-compiled code, so the statistical profiler (a stack sample every 10 ms) and the event-loop
-tick (every 20 ms) only queue up for it; neither is read by a sweep."""
 
 
 def default_start_method() -> str:
@@ -266,8 +260,8 @@ def local_cluster(workers: int, start_method: str | None = None) -> Any:
     # BLAS on one thread in the workers: spawned ones get it from Dask's pre-spawn
     # environment (OPENBLAS_NUM_THREADS=1 ...), forked ones inherit it from this process,
     # whose thread pools are limited while they start (and restored after)
-    with dask.config.set({'distributed.worker.multiprocessing-method': method,
-                          **WORKER_CONFIG}), one_blas_thread():
+    with dask.config.set({'distributed.worker.multiprocessing-method': method}), \
+            one_blas_thread():
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                             host=LOOPBACK, dashboard_address=None, protocol='tcp')
 
@@ -292,18 +286,6 @@ def _connect(scheduler: str | None, workers: int, start_method: str | None = Non
 def batch_size(cases: int, workers: int) -> int:
     """Cases per Dask task: at least four tasks a worker, at most :data:`MAX_BATCH` cases."""
     return max(1, min(MAX_BATCH, cases // (4 * max(1, workers))))
-
-
-def one_blas_thread() -> Any:
-    """A context in which BLAS (OpenBLAS, under numpy's linear algebra) runs one thread.
-
-    A case's linear algebra is a few 2 x 2 and 12 x 12 systems; after each, a multithreaded
-    OpenBLAS keeps its idle threads spinning, and those compete with the cases for the
-    cores: on this 2-core machine a forked Dask worker ran a sweep's landings 40-90 % slower
-    than the same process without Dask (bench/bench_sweep.py). threadpoolctl limits the
-    thread pools of the BLAS libraries loaded in this process, and restores them on exit."""
-    from threadpoolctl import threadpool_limits
-    return threadpool_limits(1)
 
 
 def run_batch(run_case: Any, cases: list[Case]) -> list[Row]:

@@ -9,10 +9,6 @@ import pytest
 
 @pytest.fixture(autouse=True, scope='module')
 def _single_blas_thread() -> Iterator[None]:
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:
-        yield
-        return
-    with threadpool_limits(1):
+    from terminal_sim_ros.blas import one_blas_thread
+    with one_blas_thread():
         yield

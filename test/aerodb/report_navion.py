@@ -15,7 +15,7 @@ from aerodb_helpers import NAVION_GEOMETRY, NAVION_VLM
 from terminal_sim_ros.aerodb.build import make_solver
 from terminal_sim_ros.aerodb.geometry import load_geometry
 from terminal_sim_ros.aerodb.report import DatabaseView, derivatives, trim
-from terminal_sim_ros.aerodb.vlm import single_threaded_blas
+from terminal_sim_ros.blas import one_blas_thread
 from terminal_sim_ros.core.aero import load_aero_database
 
 DEG = math.pi / 180.0
@@ -36,7 +36,7 @@ PUBLISHED = {
 
 
 def main() -> None:
-    single_threaded_blas()
+    one_blas_thread()
     view = DatabaseView(load_aero_database(NAVION_VLM))
     t = trim(view, 0.41, mach=0.158)
     ref = derivatives(view, alpha_rad=t.alpha_rad, elevator_rad=t.elevator_rad, mach=0.158)

@@ -120,7 +120,7 @@ def test_a_bounce_goes_back_to_the_flare() -> None:
     """A Monte Carlo case whose first touchdown bounces in moderate turbulence (i0355):
     without the bounce rule the pilot derotates in the air and strikes the right wingtip and
     the propeller; with it the pilot flares again, lands, and nothing touches the runway
-    (over the 1,000 cases the rule takes the cases with a strike from 277 to 158)."""
+    (over the 1,000 cases the rule takes the cases with a strike from 272 to 152)."""
     with_rule = run_scenario(_mc_case('s20240601_i0355'))
     without = run_scenario(_mc_case('s20240601_i0355', bounce_time_s=-1.0))
     modes = [m['mode'] for m in with_rule.summary['pilot_modes']]
