@@ -11,10 +11,18 @@ step makes some thirty calls of three to fourteen arrays each (measured: a fifth
 model's time, a third of the step's). A function compiled so cannot create arrays (numba
 refuses to compile one that does), so allocation stays with the callers
 (:class:`~terminal_sim_ros.core.simulation.Simulation`, the runner), as it should anyway.
+
+They also let the compiler contract a multiply and an add into one fused multiply-add,
+divide by multiplying with a reciprocal, and ignore the sign of zero (LLVM's ``contract``,
+``arcp`` and ``nsz`` flags): results move by an ulp or so, the same on every run, and a
+landing to a stop costs about 9 % less (``bench/bench_step.py``, ``bench/bench_sweep.py``).
+NaN and infinity keep their meaning (no ``nnan``, ``ninf``: the NaN guards of the step and
+the actuators compare a value with itself), and sums keep their order (no ``reassoc``).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-HOT_PATH: dict[str, Any] = {'cache': True, 'error_model': 'numpy', '_nrt': False}
+HOT_PATH: dict[str, Any] = {'cache': True, 'error_model': 'numpy', '_nrt': False,
+                            'fastmath': {'contract', 'arcp', 'nsz'}}

@@ -47,7 +47,7 @@ def _layer_bases() -> tuple[np.ndarray, np.ndarray]:
 _T_BASE_K, _P_BASE_PA = _layer_bases()
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', fastmath=False)  # exact also inside the hot path
 def isa(h_m: float, dt_isa_k: float = 0.0) -> tuple[float, float, float, float]:
     """Temperature (K), pressure (Pa), density (kg/m^3) and speed of sound (m/s).
 

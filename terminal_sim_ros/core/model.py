@@ -53,6 +53,37 @@ def _cross(ax: float, ay: float, az: float, bx: float, by: float, bz: float
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
+@njit(cache=True, error_model='numpy', fastmath=False)
+def air_data(ua: float, va: float, wa: float, rho: float, a_sound: float
+             ) -> tuple[float, float, float, float, float, float, float]:
+    """Air data of a body-axis air velocity: ``(u^2 + w^2, V^2, V, alpha, beta, qbar,
+    Mach)``, with ``V^2 = (u^2 + w^2) + v^2``, ``alpha = atan2(w, u)``, ``beta =
+    asin(clip(v / V))`` (both zero below 1e-9 m/s), ``qbar = rho V^2 / 2``.
+
+    Compiled without the hot path's fast-math flags (``fastmath=False`` said explicitly: a
+    function numba compiles while compiling a fast-math caller otherwise inherits the
+    flags) and called, not inlined, by :func:`derivatives`: these are the numbers the dynamics node publishes and the wind
+    and autoland nodes rebuild from the messages (:mod:`terminal_sim_ros.nodes.state_decode`
+    calls this same function), so they must not depend on how the compiler fused the
+    arithmetic around them.
+    """
+    vuw2 = ua * ua + wa * wa
+    vt2 = vuw2 + va * va
+    vt = math.sqrt(vt2)
+    if vt > 1e-9:
+        alpha = math.atan2(wa, ua)
+        sb = va / vt
+        if sb > 1.0:
+            sb = 1.0
+        elif sb < -1.0:
+            sb = -1.0
+        beta = math.asin(sb)
+    else:
+        alpha = 0.0
+        beta = 0.0
+    return vuw2, vt2, vt, alpha, beta, 0.5 * rho * vt2, vt / a_sound
+
+
 @njit(cache=True, error_model='numpy', inline='always')
 def _gas_force(p: Arr, o: int, s: float) -> tuple[float, float]:
     """Polytropic gas spring F = p0 A (L0 / (L0 - s))^n and its slope."""
@@ -408,21 +439,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     pa = pr - (m00 * env[3] + m01 * env[4] + m02 * env[5])
     qa = qr - (m10 * env[3] + m11 * env[4] + m12 * env[5])
     ra = rr - (m20 * env[3] + m21 * env[4] + m22 * env[5])
-    vuw2 = ua * ua + wa * wa
-    vt2 = vuw2 + va * va
-    vt = math.sqrt(vt2)
-    if vt > 1e-9:
-        alpha = math.atan2(wa, ua)
-        sb = va / vt
-        if sb > 1.0:
-            sb = 1.0
-        elif sb < -1.0:
-            sb = -1.0
-        beta = math.asin(sb)
-    else:
-        alpha = 0.0
-        beta = 0.0
-    qbar = 0.5 * rho * vt2
+    vuw2, vt2, vt, alpha, beta, qbar, mach = air_data(ua, va, wa, rho, a_sound)
     # lift, drag and pitching moment (the forces in the x-z plane of the stability axes):
     # total dynamic pressure, crossflow (u-w) one, or the total one blending into the
     # crossflow one between 30 and 60 deg of sideslip (smoothstep); a broadside wind then
@@ -462,7 +479,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     # aero variables at the head of the float array, then the axis weights and the sums
     af[L.V_ALPHA_RAD] = alpha
     af[L.V_BETA_RAD] = beta
-    af[L.V_MACH] = vt / a_sound
+    af[L.V_MACH] = mach
     af[L.V_FLAP_RAD] = act[L.A_FLAP_RAD]
     af[L.V_HB] = hb
     af[L.V_ELEVATOR_RAD] = act[L.A_ELEVATOR_RAD]
@@ -795,7 +812,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         y[L.Y_BETA_RAD] = beta
         y[L.Y_AIRSPEED_MPS] = vt
         y[L.Y_QBAR_PA] = qbar
-        y[L.Y_MACH] = vt / a_sound
+        y[L.Y_MACH] = mach
         y[L.Y_HB] = h_ge / span
         y[L.Y_HEIGHT_CG_M] = h_cg
         g0 = 9.80665

@@ -47,6 +47,7 @@ import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.atmosphere import isa
+from terminal_sim_ros.core.model import air_data as model_air_data
 from terminal_sim_ros.nodes import conversions as C
 
 Arr = npt.NDArray[np.float64]
@@ -196,22 +197,16 @@ def air_data(v_air_body_mps: Arr, h_cg_m: float, runway_elevation_m: float,
              dt_isa_k: float) -> AirData:
     """Airspeed, alpha, beta, dynamic pressure and Mach of a body-axis air velocity.
 
-    The operations of core/model.py in its order (so the floats agree): ``V^2 = (u^2 +
-    w^2) + v^2``, ``alpha = atan2(w, u)``, ``beta = asin(clip(v / V))``, zero below 1e-9 m/s;
-    the atmosphere (USSA 1976) at ``runway_elevation_m + h_cg_m``.
+    The model's own function (:func:`terminal_sim_ros.core.model.air_data`, so the floats
+    agree): ``V^2 = (u^2 + w^2) + v^2``, ``alpha = atan2(w, u)``, ``beta = asin(clip(v /
+    V))``, zero below 1e-9 m/s; the atmosphere (USSA 1976) at ``runway_elevation_m +
+    h_cg_m``.
     """
-    ua, va, wa = (float(v_air_body_mps[0]), float(v_air_body_mps[1]),
-                  float(v_air_body_mps[2]))
-    vt2 = (ua * ua + wa * wa) + va * va
-    vt = math.sqrt(vt2)
-    if vt > 1e-9:
-        alpha = math.atan2(wa, ua)
-        beta = math.asin(min(max(va / vt, -1.0), 1.0))
-    else:
-        alpha = 0.0
-        beta = 0.0
     _, _, rho, a_sound = isa(runway_elevation_m + h_cg_m, dt_isa_k)
-    return AirData(vt, alpha, beta, 0.5 * rho * vt2, vt / a_sound)
+    _, _, vt, alpha, beta, qbar, mach = model_air_data(
+        float(v_air_body_mps[0]), float(v_air_body_mps[1]), float(v_air_body_mps[2]), rho,
+        a_sound)
+    return AirData(vt, alpha, beta, qbar, mach)
 
 
 def leg_contact(force_body_n: Arr, strut_force_n: float) -> bool:
