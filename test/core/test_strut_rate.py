@@ -39,11 +39,17 @@ def test_stroke_rate_solves_the_force_balance(leg: str) -> None:
         for defl in (0.002, 0.01, 0.03, 0.06):
             # pen_rate from hard compression to fast extension, and around the friction band
             for pen_rate in (-3.0, -0.5, -0.05, -0.003, 0.0, 0.002, 0.02, 0.3, 2.0, 4.0):
-                x, f_n = _strut_rate(p, o, s, gas, 1.0, defl, pen_rate)
+                x, f_n = _strut_rate(p, o, s, gas, 1.0, defl, pen_rate, math.nan)
                 if x == 0.0:
                     continue
                 res, scale = _balance(p, o, s, gas, 1.0, defl, pen_rate, x)
                 assert abs(res) <= 1e-6 * scale, (s, defl, pen_rate, x, res)
                 assert f_n >= 0.0
+                # started from a nearby root, from far off, or from the wrong side of zero
+                for start in (x * 1.01, x * 0.9, x + 0.05, x * 10.0, -x, 0.0, math.inf):
+                    xw, f_w = _strut_rate(p, o, s, gas, 1.0, defl, pen_rate, start)
+                    assert abs(xw - x) <= 2e-8 + 2e-7 * abs(x), (s, defl, pen_rate, start)
+                    res, scale = _balance(p, o, s, gas, 1.0, defl, pen_rate, xw)
+                    assert abs(res) <= 1e-6 * scale, (s, defl, pen_rate, start, res)
                 solved += 1
     assert solved > 100
