@@ -22,7 +22,7 @@ from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import AeroArrays
 from terminal_sim_ros.core.errors import ConfigError, NumericalError
 from terminal_sim_ros.core.integrator import step
-from terminal_sim_ros.core.metrics import summarize
+from terminal_sim_ros.core.metrics import summarize, summary_outputs
 from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.simulation import History, Simulation
 from terminal_sim_ros.core.trim import TrimResult
@@ -31,6 +31,7 @@ from terminal_sim_ros.scenario import Scenario, initial_condition
 from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind, wind_step
 
 Arr = npt.NDArray[np.float64]
+IArr = npt.NDArray[np.int64]
 
 
 @njit(cache=True, error_model='numpy')
@@ -38,8 +39,10 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
              dt: float, n_steps: int, hold_after_stop_s: float, y: Arr, events: Arr,
              n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, wparams: Arr,
              wstate: Arr, wout: Arr, pilot_on: bool, pparams: Arr, pstate: Arr,
-             mode_events: Arr, substeps: int, yk: Arr) -> tuple[int, int, int]:
-    """Run up to ``n_steps``; each row of ``hist`` is t, x, act, y, env, cmd at a step's start.
+             mode_events: Arr, substeps: int, yk: Arr, ycols: IArr) -> tuple[int, int, int]:
+    """Run up to ``n_steps``; each row of ``hist`` is t, x, act, y, env, cmd at a step's start,
+    or, with ``ycols`` not empty, only t, x and the outputs ``y[ycols]`` (a summary-only run:
+    a fifth of the row, :func:`terminal_sim_ros.core.metrics.summary_outputs`).
 
     Every ``substeps`` steps (one control period) the outputs ``yk`` are evaluated at the
     current state in the wind in force, the wind model is evaluated at the airplane (first
@@ -56,6 +59,8 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     o_y = o_act + L.N_ACT
     o_env = o_y + ny
     o_cmd = o_env + L.N_ENV
+    n_cols = ycols.shape[0]
+    o_cols = 1 + nx
     t = t0
     stop_time = -1.0
     taken = n_steps
@@ -94,10 +99,14 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
                         ywork, no)
         if n_events < 0:
             return -1 - k, before, n_modes
-        hist[k, o_act:o_act + L.N_ACT] = act
-        hist[k, o_y:o_y + ny] = y
-        hist[k, o_env:o_env + L.N_ENV] = env
-        hist[k, o_cmd:o_cmd + L.N_ACT] = cmd
+        if n_cols > 0:
+            for j in range(n_cols):
+                hist[k, o_cols + j] = y[ycols[j]]
+        else:
+            hist[k, o_act:o_act + L.N_ACT] = act
+            hist[k, o_y:o_y + ny] = y
+            hist[k, o_env:o_env + L.N_ENV] = env
+            hist[k, o_cmd:o_cmd + L.N_ACT] = cmd
         t = t0 + (k + 1) * dt
         for e in range(before, n_events):
             if events[e, 1] == L.EV_STOP and stop_time < 0.0:
@@ -108,10 +117,14 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     derivatives(x, act, env, p, aero, work[0:nx], y, yes)
     hist[taken, 0] = t
     hist[taken, 1:1 + nx] = x
-    hist[taken, o_act:o_act + L.N_ACT] = act
-    hist[taken, o_y:o_y + ny] = y
-    hist[taken, o_env:o_env + L.N_ENV] = env
-    hist[taken, o_cmd:o_cmd + L.N_ACT] = cmd
+    if n_cols > 0:
+        for j in range(n_cols):
+            hist[taken, o_cols + j] = y[ycols[j]]
+    else:
+        hist[taken, o_act:o_act + L.N_ACT] = act
+        hist[taken, o_y:o_y + ny] = y
+        hist[taken, o_env:o_env + L.N_ENV] = env
+        hist[taken, o_cmd:o_cmd + L.N_ACT] = cmd
     return taken, n_events, n_modes
 
 
@@ -145,13 +158,16 @@ _SCRATCH = threading.local()
 
 def _history_rows(rows: int, cols: int) -> Arr:
     """A ``rows`` x ``cols`` buffer for the compiled loop's history rows, reused from run to
-    run in this thread (a sweep runs thousands of landings a process: a fresh buffer of a
-    90 s run at 200 Hz is 20 MB of page faults each time). Rows the loop has not written
-    hold whatever an earlier run left; callers copy what they keep before the next run."""
-    buf = getattr(_SCRATCH, 'hist', None)
-    if buf is None or buf.shape[0] < rows or buf.shape[1] != cols:
-        buf = np.empty((max(rows, buf.shape[0] if buf is not None else 0), cols))
-        _SCRATCH.hist = buf
+    run in this thread, one per row width (a sweep runs thousands of landings a process: a
+    fresh buffer of a 90 s run at 200 Hz is 20 MB of page faults each time). Rows the loop
+    has not written hold whatever an earlier run left; callers copy what they keep before
+    the next run."""
+    bufs = getattr(_SCRATCH, 'hist', None)
+    if bufs is None:
+        bufs = _SCRATCH.hist = {}
+    buf = bufs.get(cols)
+    if buf is None or buf.shape[0] < rows:
+        buf = bufs[cols] = np.empty((max(rows, buf.shape[0] if buf is not None else 0), cols))
     return buf[:rows]
 
 
@@ -164,7 +180,9 @@ def run_scenario(scn: Scenario, dt_s: float | None = None,
 def run_summary(scn: Scenario, dt_s: float | None = None,
                 duration_s: float | None = None) -> dict[str, Any]:
     """Run a scenario offline and return only its summary (what a sweep case keeps): the
-    same run and summary as :func:`run_scenario`, without copying the history out."""
+    same run and summary as :func:`run_scenario`, recording per step only what the summary
+    reads (time, state and :func:`~terminal_sim_ros.core.metrics.summary_outputs`: 38 of
+    146 columns for the Navion) and copying nothing out (a landing 5 % cheaper)."""
     return _run(scn, dt_s, duration_s, keep_history=False).summary
 
 
@@ -181,25 +199,36 @@ def _run(scn: Scenario, dt_s: float | None, duration_s: float | None, *,
     wparams = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
     wstate = init_wind_state(scn.wind)
     wout = np.zeros(OUT_SIZE)
-    hist = _history_rows(n_steps + 1, sim.history_width() + L.N_ACT)
+    nx = len(sim.x)
+    ycols = (np.zeros(0, dtype=np.int64) if keep_history else
+             np.array(summary_outputs(sim.n_legs, sim.n_points), dtype=np.int64))
+    width = sim.history_width() + L.N_ACT if keep_history else 1 + nx + len(ycols)
+    hist = _history_rows(n_steps + 1, width)
     pilot_on, pparams, pstate = pilot_arrays(scn, sim, tr)
     mode_events = np.zeros((256, 2))
     _warm_up(sim, hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events,
-             substeps)
+             substeps, ycols)
     t0 = time.perf_counter()
     taken, n_ev, n_modes = run_loop(
         sim.x, sim.act, sim.cmd, sim.env, sim.p, sim.aero_arrays, sim.time_s, dt, n_steps,
         scn.run.stop_hold_s, sim.y, sim.events, sim.n_events, sim.peaks, sim.work, sim.ywork,
         hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events, substeps,
-        np.zeros_like(sim.y))
+        np.zeros_like(sim.y), ycols)
     wall = time.perf_counter() - t0
     if taken < 0:
         raise NumericalError(f'{scn.name}: the state became NaN at step {-taken - 1}')
     sim.n_events = n_ev
     sim.time_s += taken * dt
-    h = sim.history_from(hist[:taken + 1, :-L.N_ACT], 0, wall, taken, copy=keep_history)
-    cmd = hist[:taken + 1, -L.N_ACT:]
-    h.extra['cmd'] = cmd.copy() if keep_history else cmd
+    if keep_history:
+        h = sim.history_from(hist[:taken + 1, :-L.N_ACT], 0, wall, taken)
+        h.extra['cmd'] = hist[:taken + 1, -L.N_ACT:].copy()
+    else:
+        rows = hist[:taken + 1]
+        none = rows[:, 0:0]
+        h = History(time_s=rows[:, 0], x=rows[:, 1:1 + nx], act=none, y=rows[:, 1 + nx:],
+                    env=none, events=sim.event_list(0), peaks=sim.peaks.copy(), wall_s=wall,
+                    steps=taken, leg_names=sim.leg_names, point_names=sim.point_names,
+                    y_columns=tuple(int(c) for c in ycols))
     summary = summarize(h, dt)
     if pilot_on:
         summary['pilot_modes'] = [{'time_s': float(mode_events[i, 0]),
@@ -211,13 +240,13 @@ def _run(scn: Scenario, dt_s: float | None, duration_s: float | None, *,
 
 def _warm_up(sim: Simulation, hist: Arr, wparams: Arr, wstate: Arr, wout: Arr,
              pilot_on: bool, pparams: Arr, pstate: Arr, mode_events: Arr,
-             substeps: int) -> None:
+             substeps: int, ycols: IArr) -> None:
     """Compile (or load from the cache) the loop on copies, so wall times exclude it."""
     c = np.copy
     run_loop(c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p, sim.aero_arrays,
              sim.time_s, sim.dt_s, 0, -1.0, c(sim.y), c(sim.events), 0, c(sim.peaks),
              c(sim.work), c(sim.ywork), c(hist[:1]), wparams, c(wstate), c(wout), pilot_on,
-             pparams, c(pstate), c(mode_events), substeps, c(sim.y))
+             pparams, c(pstate), c(mode_events), substeps, c(sim.y), ycols)
 
 
 def pilot_arrays(scn: Scenario, sim: Simulation, tr: TrimResult | None

@@ -44,6 +44,17 @@ def _interp(t: float, times: np.ndarray, values: np.ndarray) -> float:
     return float(slope * (t - t0) + v0)
 
 
+def summary_outputs(n_legs: int, n_points: int) -> tuple[int, ...]:
+    """The outputs (``Y_*`` indices) :func:`summarize` reads from a history: the runway
+    velocity and airspeed at touchdown, and each structure point's clearance and runway
+    position (where its minimum was). A summary-only run records only these."""
+    cols = [L.Y_V_RWY_MPS, L.Y_V_RWY_MPS + 1, L.Y_V_RWY_MPS + 2, L.Y_AIRSPEED_MPS]
+    for j in range(n_points):
+        o = L.Y_LEG0 + L.NY_LEG * n_legs + L.NY_POINT * j
+        cols += [o + L.YP_CLEARANCE_M, o + L.YP_POINT_RWY_M, o + L.YP_POINT_RWY_M + 1]
+    return tuple(cols)
+
+
 def main_legs(leg_names: tuple[str, ...]) -> tuple[str, ...]:
     """The main legs: every leg that is not the nose (or tail) wheel."""
     return tuple(n for n in leg_names if n not in ('nose', 'tail_wheel'))
@@ -53,7 +64,6 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
     """The summary of a run (the JSON of ``terminal-sim sim --json``)."""
     t = h.time_s
     x = h.x
-    y = h.y
     touchdowns = [e for e in h.events if e.kind == 'touchdown']
     order: list[str] = []
     for e in touchdowns:
@@ -63,9 +73,9 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
     t_td = None
     if touchdowns:
         t_td = touchdowns[0].time_s
-        vz = _interp(t_td, t, y[:, L.Y_V_RWY_MPS + 2])
-        vx = _interp(t_td, t, y[:, L.Y_V_RWY_MPS])
-        vy = _interp(t_td, t, y[:, L.Y_V_RWY_MPS + 1])
+        vz = _interp(t_td, t, h.output(L.Y_V_RWY_MPS + 2))
+        vx = _interp(t_td, t, h.output(L.Y_V_RWY_MPS))
+        vy = _interp(t_td, t, h.output(L.Y_V_RWY_MPS + 1))
         touchdown = {
             'time_s': t_td,
             'order': order,
@@ -74,7 +84,7 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
             'roll_deg': math.degrees(_interp(t_td, t, x[:, 6])),
             'heading_deg': math.degrees(_interp(t_td, t, x[:, 8])),
             'flight_path_deg': math.degrees(math.atan2(-vz, math.hypot(vx, vy))),
-            'airspeed_mps': _interp(t_td, t, y[:, L.Y_AIRSPEED_MPS]),
+            'airspeed_mps': _interp(t_td, t, h.output(L.Y_AIRSPEED_MPS)),
             'x_m': _interp(t_td, t, x[:, 0]),
             'y_m': _interp(t_td, t, x[:, 1]),
         }

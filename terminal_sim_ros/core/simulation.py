@@ -159,11 +159,24 @@ class History:
     leg_names: tuple[str, ...]
     point_names: tuple[str, ...]
     extra: dict[str, Arr] = field(default_factory=dict)
+    y_columns: tuple[int, ...] | None = None
+    """None: ``y`` holds every output; else only these outputs, in this order (the
+    summary-only run's rows, :func:`terminal_sim_ros.runner.run_summary`), and ``act`` and
+    ``env`` hold no columns."""
+
+    def output(self, index: int) -> Arr:
+        """The column of output ``index`` (a ``Y_*`` layout index) over the run."""
+        if self.y_columns is None:
+            return self.y[:, index]
+        try:
+            return self.y[:, self.y_columns.index(index)]
+        except ValueError:
+            raise KeyError(f'output {index} was not recorded in this history') from None
 
     def leg(self, name: str, field_index: int) -> Arr:
         """A per-leg output column (``field_index`` from the ``YL_*`` layout constants)."""
         i = self.leg_names.index(name)
-        return self.y[:, L.Y_LEG0 + L.NY_LEG * i + field_index]
+        return self.output(L.Y_LEG0 + L.NY_LEG * i + field_index)
 
     def columns(self) -> dict[str, Arr]:
         """Every recorded variable as a named column (names carry frame and unit)."""
@@ -211,8 +224,8 @@ class History:
     def point(self, name: str, field_index: int) -> Arr:
         """A per-structure-point output column (``YP_*`` constants)."""
         j = self.point_names.index(name)
-        return self.y[:, L.Y_LEG0 + L.NY_LEG * len(self.leg_names) + L.NY_POINT * j
-                      + field_index]
+        return self.output(L.Y_LEG0 + L.NY_LEG * len(self.leg_names) + L.NY_POINT * j
+                           + field_index)
 
 
 def _vec(a: Arr, i: int) -> Vec3:

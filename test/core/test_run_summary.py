@@ -5,6 +5,7 @@ from __future__ import annotations
 import threading
 
 import numpy as np
+import pytest
 
 from terminal_sim_ros.runner import _history_rows, run_scenario, run_summary
 from terminal_sim_ros.scenario import load_scenario
@@ -14,10 +15,28 @@ def _without_wall(summary: dict[str, object]) -> dict[str, object]:
     return {k: v for k, v in summary.items() if k != 'wall_s'}
 
 
-def test_summary_only_run_equals_the_full_run() -> None:
-    scn = load_scenario('crosswind_8mps')
+@pytest.mark.parametrize('name', ['crosswind_8mps', 'calm_no_flare', 'turbulent_landing'])
+def test_summary_only_run_equals_the_full_run(name: str) -> None:
+    """The summary-only run records a few columns a step; its summary is the full run's,
+    bit for bit: a landing to a stop, a bouncing one with strikes, one in turbulence."""
+    scn = load_scenario(name)
     full = run_scenario(scn)
     assert _without_wall(run_summary(scn)) == _without_wall(full.summary)
+
+
+def test_a_compact_history_names_what_it_did_not_record() -> None:
+    from terminal_sim_ros.core import layout as L
+    from terminal_sim_ros.core.metrics import summary_outputs
+    from terminal_sim_ros.core.simulation import History
+    cols = summary_outputs(3, 4)
+    rows = np.arange(3.0 * len(cols)).reshape(3, len(cols))
+    h = History(np.arange(3.0), np.zeros((3, 21)), rows[:, :0], rows, rows[:, :0], (),
+                np.zeros(16), 0.0, 2, ('nose', 'left', 'right'), ('a', 'b', 'c', 'd'),
+                y_columns=cols)
+    np.testing.assert_array_equal(h.output(L.Y_AIRSPEED_MPS), rows[:, 3])
+    np.testing.assert_array_equal(h.point('b', L.YP_CLEARANCE_M), rows[:, 7])
+    with pytest.raises(KeyError, match='not recorded'):
+        h.output(L.Y_ALPHA_RAD)
 
 
 def test_a_later_run_leaves_an_earlier_history_alone() -> None:
