@@ -42,7 +42,7 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
              mode_events: Arr, substeps: int, yk: Arr, ycols: IArr) -> tuple[int, int, int]:
     """Run up to ``n_steps``; each row of ``hist`` is t, x, act, y, env, cmd at a step's start,
     or, with ``ycols`` not empty, only t, x and the outputs ``y[ycols]`` (a summary-only run:
-    a fifth of the row, :func:`terminal_sim_ros.core.metrics.summary_outputs`).
+    a quarter of the row, :func:`terminal_sim_ros.core.metrics.summary_outputs`).
 
     Every ``substeps`` steps (one control period) the outputs ``yk`` are evaluated at the
     current state in the wind in force, the wind model is evaluated at the airplane (first
@@ -154,6 +154,13 @@ def make_simulation(scn: Scenario, dt_s: float | None = None) -> tuple[Simulatio
 
 
 _SCRATCH = threading.local()
+_LOOP_READY = False
+
+
+def loop_ready() -> bool:
+    """Whether the compiled loop is loaded in this process: a run went through it here, or
+    in the process this one was forked from (a forked Dask worker inherits the code)."""
+    return _LOOP_READY
 
 
 def _history_rows(rows: int, cols: int) -> Arr:
@@ -208,6 +215,8 @@ def _run(scn: Scenario, dt_s: float | None, duration_s: float | None, *,
     mode_events = np.zeros((256, 2))
     _warm_up(sim, hist, wparams, wstate, wout, pilot_on, pparams, pstate, mode_events,
              substeps, ycols)
+    global _LOOP_READY
+    _LOOP_READY = True
     t0 = time.perf_counter()
     taken, n_ev, n_modes = run_loop(
         sim.x, sim.act, sim.cmd, sim.env, sim.p, sim.aero_arrays, sim.time_s, dt, n_steps,

@@ -310,11 +310,15 @@ def warm_worker() -> float:
     """Import the model and load its compiled functions (numba cache) once, in a worker.
 
     Runs a two-step landing of the shipped ``crosswind_8mps`` scenario (pilot and wind
-    on), so the first case of the worker is not slower than the others. Returns the
-    seconds it took.
+    on), so the first case of the worker is not slower than the others; nothing if the
+    loop is loaded already in this process (an earlier warm-up or case here, or in the
+    process a forked worker was forked from: a two-worker cluster is then warm 35-60 ms
+    sooner). Returns the seconds it took.
     """
     t0 = time.perf_counter()
-    from terminal_sim_ros.runner import run_scenario
+    from terminal_sim_ros.runner import loop_ready, run_scenario
+    if loop_ready():
+        return 0.0
     from terminal_sim_ros.scenario import load_scenario
     run_scenario(load_scenario('crosswind_8mps'), duration_s=0.01)
     return time.perf_counter() - t0

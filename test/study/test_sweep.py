@@ -205,3 +205,25 @@ def test_a_run_that_never_touches_down_is_an_ok_row_with_empty_metrics() -> None
     for key in ('touchdown_sink_mps', 'rollout_distance_m', 'max_lateral_deviation_m'):
         assert math.isnan(row[key]), key
     assert row['min_wingtip_clearance_m'] > 5.0
+
+
+def test_workers_warm_once_and_forked_ones_inherit_the_loaded_loop() -> None:
+    """The warm-up runs a landing only where the compiled loop is not loaded yet: a spawned
+    worker warms once, a worker forked from a process that ran a case inherits the loop."""
+    from distributed import Client
+
+    from terminal_sim_ros.runner import loop_ready, run_summary
+    from terminal_sim_ros.scenario import load_scenario
+    from terminal_sim_ros.study.runner import local_cluster, warm_worker
+    run_summary(load_scenario('crosswind_8mps'), duration_s=0.01)
+    assert loop_ready() and warm_worker() == 0.0
+    for method, first in (('fork', False), ('spawn', True)):
+        cluster = local_cluster(1, method)
+        try:
+            with Client(cluster) as client:
+                (took,) = client.run(warm_worker).values()
+                (again,) = client.run(warm_worker).values()
+        finally:
+            cluster.close()
+        assert (took > 0.0) == first, method
+        assert again == 0.0, method
