@@ -108,8 +108,11 @@ def _strut_rate(p: Arr, o: int, s: float, gas: float, c_axis: float, tire_defl: 
     strictly inside the bracket of the root, is where the iteration starts (a root of a
     nearby state: the integrator's later stages start from the first stage's root; over a
     crosswind landing to a stop, 3.2 iterations a solve on average become 2.6, the first
-    stage still starting cold); else (NaN, say) the estimate below. Either way it stops at
-    the same tolerance.
+    stage still starting cold); else (NaN, say) the estimate below. Either way it stops
+    once a Newton step is below 1e-6 m/s + 1e-5 of the rate: converging quadratically, the
+    rate is then within 1e-9 m/s + 1e-8 relative of the root (test/core/test_strut_rate.py
+    checks that against a bisection to machine precision; 2.2 iterations a solve on that
+    landing, against 2.6 stopping at 1e-8 m/s + 1e-7, whose worst error was 8e-9 m/s).
     """
     kt = p[o + L.LP_TIRE_K]
     ct = p[o + L.LP_TIRE_C]
@@ -187,7 +190,7 @@ def _strut_rate(p: Arr, o: int, s: float, gas: float, c_axis: float, tire_defl: 
         xn = x - g / dg
         if xn <= lo or xn >= hi:
             xn = 0.5 * (lo + hi)
-        if abs(xn - x) < 1e-8 + 1e-7 * abs(x):
+        if abs(xn - x) < 1e-6 + 1e-5 * abs(x):
             x = xn
             break
         x = xn
@@ -396,7 +399,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         xdot: output, the derivative.
         y: output vector (written only when ``want_out``; otherwise its leg stroke rates
             only start the strut solves, so what it holds changes the result no more than
-            the solver's tolerance, 1e-8 m/s).
+            the solver's accuracy, 1e-9 m/s).
         want_out: whether to fill ``y``.
     """
     af, ai = aero

@@ -26,6 +26,29 @@ def _balance(p: np.ndarray, o: int, s: float, gas: float, c: float, defl: float,
     return sum(terms), max(abs(t) for t in terms)
 
 
+def _root(p: np.ndarray, o: int, s: float, gas: float, c: float, defl: float,
+          pen_rate: float, x: float) -> float:
+    """The root of the balance near x by bisection to machine precision (the residual
+    increases with the rate), a reference independent of the solver's stopping rule."""
+    step = 1e-3 + abs(x)
+    lo, hi = x - step, x + step
+    while _balance(p, o, s, gas, c, defl, pen_rate, lo)[0] > 0.0:
+        lo -= step
+        step *= 2.0
+    while _balance(p, o, s, gas, c, defl, pen_rate, hi)[0] < 0.0:
+        hi += step
+        step *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        if _balance(p, o, s, gas, c, defl, pen_rate, mid)[0] > 0.0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
 @pytest.mark.parametrize('leg', ['nose', 'left'])
 def test_stroke_rate_solves_the_force_balance(leg: str) -> None:
     ac = load_aircraft('navion')
@@ -45,6 +68,10 @@ def test_stroke_rate_solves_the_force_balance(leg: str) -> None:
                 res, scale = _balance(p, o, s, gas, 1.0, defl, pen_rate, x)
                 assert abs(res) <= 1e-6 * scale, (s, defl, pen_rate, x, res)
                 assert f_n >= 0.0
+                # the iteration stops on a small Newton step; the rate is then far closer
+                # to the root than that step (quadratic convergence)
+                ref = _root(p, o, s, gas, 1.0, defl, pen_rate, x)
+                assert abs(x - ref) <= 1e-9 + 1e-8 * abs(ref), (s, defl, pen_rate, x, ref)
                 # started from a nearby root, from far off, or from the wrong side of zero
                 for start in (x * 1.01, x * 0.9, x + 0.05, x * 10.0, -x, 0.0, math.inf):
                     xw, f_w = _strut_rate(p, o, s, gas, 1.0, defl, pen_rate, start)
