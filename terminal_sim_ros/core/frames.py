@@ -83,23 +83,39 @@ def euler_rates_from_body_rates(phi_rad: float, theta_rad: float, p_radps: float
     return phi_dot, theta_dot, psi_dot
 
 
-@njit(cache=True, error_model='numpy')
-def air_angles(u_mps: float, v_mps: float, w_mps: float) -> tuple[float, float, float]:
-    """Airspeed, angle of attack and sideslip from the air-relative body velocity.
+@njit(cache=True, error_model='numpy', fastmath=False)
+def air_velocity(u_mps: float, v_mps: float, w_mps: float
+                 ) -> tuple[float, float, float, float, float]:
+    """``(u^2 + w^2, V^2, V, alpha, beta)`` of an air-relative body velocity, with
+    ``V^2 = (u^2 + w^2) + v^2``, alpha = atan2(w, u), beta = asin(v / V) (Stevens & Lewis
+    eq. 2.3-6, v / V clipped to [-1, 1]); at an airspeed of 1e-9 m/s or less both angles
+    are zero.
 
-    alpha = atan2(w, u), beta = asin(v / V) (Stevens & Lewis eq. 2.3-6); at zero airspeed
-    both angles are zero.
+    The model's own air data (:func:`terminal_sim_ros.core.model.air_data`), so compiled
+    without fast-math flags, said explicitly (numba would otherwise hand the flags of a
+    fast-math caller to it): what the model publishes, a decoder or a bag reader gets again
+    bit for bit from the same velocity.
     """
-    v_total = math.sqrt(u_mps * u_mps + v_mps * v_mps + w_mps * w_mps)
-    if v_total < 1e-9:
-        return 0.0, 0.0, 0.0
-    alpha = math.atan2(w_mps, u_mps)
-    s = v_mps / v_total
-    if s > 1.0:
-        s = 1.0
-    elif s < -1.0:
-        s = -1.0
-    return v_total, alpha, math.asin(s)
+    vuw2 = u_mps * u_mps + w_mps * w_mps
+    vt2 = vuw2 + v_mps * v_mps
+    vt = math.sqrt(vt2)
+    if vt > 1e-9:
+        alpha = math.atan2(w_mps, u_mps)
+        s = v_mps / vt
+        if s > 1.0:
+            s = 1.0
+        elif s < -1.0:
+            s = -1.0
+        return vuw2, vt2, vt, alpha, math.asin(s)
+    return vuw2, vt2, vt, 0.0, 0.0
+
+
+@njit(cache=True, error_model='numpy', fastmath=False)
+def air_angles(u_mps: float, v_mps: float, w_mps: float) -> tuple[float, float, float]:
+    """Airspeed, angle of attack and sideslip from the air-relative body velocity
+    (:func:`air_velocity`)."""
+    _, _, v_total, alpha, beta = air_velocity(u_mps, v_mps, w_mps)
+    return v_total, alpha, beta
 
 
 @njit(cache=True, error_model='numpy')

@@ -36,6 +36,7 @@ from numba import njit
 from terminal_sim_ros.core import HOT_PATH
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.atmosphere import isa
+from terminal_sim_ros.core.frames import air_velocity
 from terminal_sim_ros.core.aero import AeroArrays, pack_aero_arrays
 from terminal_sim_ros.core.tables import META_WIDTH, interp_row, locate_axes_flat
 
@@ -57,30 +58,16 @@ def _cross(ax: float, ay: float, az: float, bx: float, by: float, bz: float
 def air_data(ua: float, va: float, wa: float, rho: float, a_sound: float
              ) -> tuple[float, float, float, float, float, float, float]:
     """Air data of a body-axis air velocity: ``(u^2 + w^2, V^2, V, alpha, beta, qbar,
-    Mach)``, with ``V^2 = (u^2 + w^2) + v^2``, ``alpha = atan2(w, u)``, ``beta =
-    asin(clip(v / V))`` (both zero below 1e-9 m/s), ``qbar = rho V^2 / 2``.
+    Mach)`` (:func:`terminal_sim_ros.core.frames.air_velocity`, ``qbar = rho V^2 / 2``).
 
     Compiled without the hot path's fast-math flags (``fastmath=False`` said explicitly: a
     function numba compiles while compiling a fast-math caller otherwise inherits the
-    flags) and called, not inlined, by :func:`derivatives`: these are the numbers the dynamics node publishes and the wind
-    and autoland nodes rebuild from the messages (:mod:`terminal_sim_ros.nodes.state_decode`
-    calls this same function), so they must not depend on how the compiler fused the
-    arithmetic around them.
+    flags) and called, not inlined, by :func:`derivatives`: these are the numbers the
+    dynamics node publishes and the wind and autoland nodes rebuild from the messages
+    (:mod:`terminal_sim_ros.nodes.state_decode` calls this same function), so they must not
+    depend on how the compiler fused the arithmetic around them.
     """
-    vuw2 = ua * ua + wa * wa
-    vt2 = vuw2 + va * va
-    vt = math.sqrt(vt2)
-    if vt > 1e-9:
-        alpha = math.atan2(wa, ua)
-        sb = va / vt
-        if sb > 1.0:
-            sb = 1.0
-        elif sb < -1.0:
-            sb = -1.0
-        beta = math.asin(sb)
-    else:
-        alpha = 0.0
-        beta = 0.0
+    vuw2, vt2, vt, alpha, beta = air_velocity(ua, va, wa)
     return vuw2, vt2, vt, alpha, beta, 0.5 * rho * vt2, vt / a_sound
 
 

@@ -35,7 +35,6 @@ answer, repeats, resets, counters and compute times for ``/diagnostics``);
 
 from __future__ import annotations
 
-import math
 import time
 from collections import deque
 from collections.abc import Callable, Mapping, Sequence
@@ -47,6 +46,7 @@ import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.atmosphere import isa
+from terminal_sim_ros.core.frames import air_velocity
 from terminal_sim_ros.core.model import air_data as model_air_data
 from terminal_sim_ros.nodes import conversions as C
 
@@ -299,9 +299,8 @@ class StateDecoder:
 def wind_inputs(x: Arr, v_air_body_mps: Arr) -> tuple[Arr, float, float]:
     """What ``wind_step`` reads: position (rwy, m), height above the runway (m, ``-z``, as
     runner.run_loop passes it) and airspeed (m/s, as the model computes it)."""
-    ua, va, wa = (float(v_air_body_mps[0]), float(v_air_body_mps[1]),
-                  float(v_air_body_mps[2]))
-    airspeed = math.sqrt((ua * ua + wa * wa) + va * va)
+    airspeed = air_velocity(float(v_air_body_mps[0]), float(v_air_body_mps[1]),
+                            float(v_air_body_mps[2]))[2]
     p = np.array(x[L.X_P_RWY_M:L.X_P_RWY_M + 3])
     return p, -float(p[2]), airspeed
 
