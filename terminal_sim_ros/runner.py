@@ -54,13 +54,6 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     the count of mode changes.
     """
     nx = x.shape[0]
-    ny = y.shape[0]
-    o_act = 1 + nx
-    o_y = o_act + L.N_ACT
-    o_env = o_y + ny
-    o_cmd = o_env + L.N_ENV
-    n_cols = ycols.shape[0]
-    o_cols = 1 + nx
     t = t0
     stop_time = -1.0
     taken = n_steps
@@ -99,14 +92,7 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
                         ywork, no)
         if n_events < 0:
             return -1 - k, before, n_modes
-        if n_cols > 0:
-            for j in range(n_cols):
-                hist[k, o_cols + j] = y[ycols[j]]
-        else:
-            hist[k, o_act:o_act + L.N_ACT] = act
-            hist[k, o_y:o_y + ny] = y
-            hist[k, o_env:o_env + L.N_ENV] = env
-            hist[k, o_cmd:o_cmd + L.N_ACT] = cmd
+        _record_outputs(hist, k, nx, act, y, env, cmd, ycols)
         t = t0 + (k + 1) * dt
         for e in range(before, n_events):
             if events[e, 1] == L.EV_STOP and stop_time < 0.0:
@@ -117,15 +103,28 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     derivatives(x, act, env, p, aero, work[0:nx], y, yes)
     hist[taken, 0] = t
     hist[taken, 1:1 + nx] = x
-    if n_cols > 0:
-        for j in range(n_cols):
-            hist[taken, o_cols + j] = y[ycols[j]]
-    else:
-        hist[taken, o_act:o_act + L.N_ACT] = act
-        hist[taken, o_y:o_y + ny] = y
-        hist[taken, o_env:o_env + L.N_ENV] = env
-        hist[taken, o_cmd:o_cmd + L.N_ACT] = cmd
+    _record_outputs(hist, taken, nx, act, y, env, cmd, ycols)
     return taken, n_events, n_modes
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _record_outputs(hist: Arr, k: int, nx: int, act: Arr, y: Arr, env: Arr, cmd: Arr,
+                    ycols: IArr) -> None:
+    """Row ``k`` of ``hist`` after its time and state: act, y, env and cmd, or, with
+    ``ycols`` not empty, the outputs ``y[ycols]`` alone (:func:`run_loop`)."""
+    o = 1 + nx
+    if ycols.shape[0] > 0:
+        for j in range(ycols.shape[0]):
+            hist[k, o + j] = y[ycols[j]]
+        return
+    ny = y.shape[0]
+    hist[k, o:o + L.N_ACT] = act
+    o += L.N_ACT
+    hist[k, o:o + ny] = y
+    o += ny
+    hist[k, o:o + L.N_ENV] = env
+    o += L.N_ENV
+    hist[k, o:o + L.N_ACT] = cmd
 
 
 @dataclass
