@@ -227,3 +227,23 @@ def test_workers_warm_once_and_forked_ones_inherit_the_loaded_loop() -> None:
             cluster.close()
         assert (took > 0.0) == first, method
         assert again == 0.0, method
+
+
+def _case_that_breaks_the_task(case: dict) -> dict:
+    raise RuntimeError(f'task lost at {case["case_id"]}')
+
+
+def test_a_task_that_fails_as_a_whole_gives_a_failed_row_per_case() -> None:
+    """A task that fails outside the case's own error handling (as when its worker dies)
+    gives a failed row for every case of its batch, with the error, and the sweep goes on."""
+    from terminal_sim_ros.study import grid
+    from terminal_sim_ros.study.runner import _run_dask
+    cases = [{'case_id': f'v33_xw{w}', 'approach_speed_mps': 33.0, 'crosswind_mps': float(w)}
+             for w in range(6)]
+    rows: list[dict] = []
+    _run_dask(cases, rows.append, _case_that_breaks_the_task, scheduler=None, workers=2,
+              mc=False)
+    assert sorted(r['case_id'] for r in rows) == sorted(c['case_id'] for c in cases)
+    assert all(r['status'] == 'failed' for r in rows)
+    assert all(r['error'].startswith('RuntimeError: task lost at v33_xw') for r in rows)
+    assert set(rows[0]) == set(grid.COLUMNS)
