@@ -47,11 +47,11 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     Every ``substeps`` steps (one control period) the outputs ``yk`` are evaluated at the
     current state in the wind in force, the wind model is evaluated at the airplane (first
     the wind, then ``yk``, at the start of the run) and, with ``pilot_on``, the pilot law
-    sets the commands from the state and ``yk``; wind and commands hold over the period (the node graph does the same
-    exchange once per period). Each change of the pilot's mode is a row (time, mode) of
-    ``mode_events``. Ends ``hold_after_stop_s`` after the first stop event (negative:
-    never). Returns the steps taken (-1 - k on a NaN at step k), the count of events and
-    the count of mode changes.
+    sets the commands from the state and ``yk``; wind and commands hold over the period
+    (the node graph does the same exchange once per period). Each change of the pilot's
+    mode is a row (time, mode) of ``mode_events``. Ends ``hold_after_stop_s`` after the
+    first stop event (negative: never). Returns the steps taken (-1 - k on a NaN at step
+    k), the count of events and the count of mode changes.
     """
     nx = x.shape[0]
     t = t0
