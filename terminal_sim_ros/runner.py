@@ -205,10 +205,9 @@ def _run(scn: Scenario, dt_s: float | None, duration_s: float | None, *,
     wparams = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
     wstate = init_wind_state(scn.wind)
     wout = np.zeros(OUT_SIZE)
-    nx = len(sim.x)
     ycols = (np.zeros(0, dtype=np.int64) if keep_history else
              np.array(summary_outputs(sim.n_legs, sim.n_points), dtype=np.int64))
-    width = sim.history_width() + L.N_ACT if keep_history else 1 + nx + len(ycols)
+    width = sim.history_width() + L.N_ACT if keep_history else 1 + len(sim.x) + len(ycols)
     hist = _history_rows(n_steps + 1, width)
     pilot_on, pparams, pstate = pilot_arrays(scn, sim, tr)
     mode_events = np.zeros((256, 2))
@@ -231,12 +230,8 @@ def _run(scn: Scenario, dt_s: float | None, duration_s: float | None, *,
         h = sim.history_from(hist[:taken + 1, :-L.N_ACT], 0, wall, taken)
         h.extra['cmd'] = hist[:taken + 1, -L.N_ACT:].copy()
     else:
-        rows = hist[:taken + 1]
-        none = rows[:, 0:0]
-        h = History(time_s=rows[:, 0], x=rows[:, 1:1 + nx], act=none, y=rows[:, 1 + nx:],
-                    env=none, events=sim.event_list(0), peaks=sim.peaks.copy(), wall_s=wall,
-                    steps=taken, leg_names=sim.leg_names, point_names=sim.point_names,
-                    y_columns=tuple(int(c) for c in ycols))
+        h = sim.history_from(hist[:taken + 1], 0, wall, taken,
+                             y_columns=tuple(int(c) for c in ycols))
     summary = summarize(h, dt)
     if pilot_on:
         summary['pilot_modes'] = [{'time_s': float(mode_events[i, 0]),

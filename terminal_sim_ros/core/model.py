@@ -72,6 +72,20 @@ def air_data(ua: float, va: float, wa: float, rho: float, a_sound: float
 
 
 @njit(cache=True, error_model='numpy', inline='always')
+def _trilinear(af: Arr, o: int, sa: int, sb: int, dc: int, ua: float, wa: float, ub: float,
+               wb: float, uc: float, wc: float) -> float:
+    """Trilinear interpolation in a block of ``af`` from its low corner ``o``: strides
+    ``sa``, ``sb`` and step ``dc`` to the high neighbour along the three axes (0 for an
+    axis of one breakpoint, which then reads the same value twice), weights ``u = 1 - w``
+    and ``w`` of each axis."""
+    c00 = af[U(o)] * uc + af[U(o + dc)] * wc
+    c01 = af[U(o + sb)] * uc + af[U(o + sb + dc)] * wc
+    c10 = af[U(o + sa)] * uc + af[U(o + sa + dc)] * wc
+    c11 = af[U(o + sa + sb)] * uc + af[U(o + sa + sb + dc)] * wc
+    return (c00 * ub + c01 * wb) * ua + (c10 * ub + c11 * wb) * wa
+
+
+@njit(cache=True, error_model='numpy', inline='always')
 def _gas_force(p: Arr, o: int, s: float) -> tuple[float, float]:
     """Polytropic gas spring F = p0 A (L0 / (L0 - s))^n and its slope."""
     length = p[o + L.LP_GAS_LENGTH_M]
@@ -285,12 +299,8 @@ def _term_sums(af: Arr, ai: IArr) -> None:
             u0 = 1.0 - w0
             u1 = 1.0 - w1
             u2 = 1.0 - w2
-        o = ai[U(r + L.TR_VALUES)] + base
-        c00 = af[U(o)] * u2 + af[U(o + d2)] * w2
-        c01 = af[U(o + s1)] * u2 + af[U(o + s1 + d2)] * w2
-        c10 = af[U(o + s0)] * u2 + af[U(o + s0 + d2)] * w2
-        c11 = af[U(o + s0 + s1)] * u2 + af[U(o + s0 + s1 + d2)] * w2
-        af[U(o_tv + t)] = (c00 * u1 + c01 * w1) * u0 + (c10 * u1 + c11 * w1) * w0
+        af[U(o_tv + t)] = _trilinear(af, ai[U(r + L.TR_VALUES)] + base, s0, s1, d2,
+                                     u0, w0, u1, w1, u2, w2)
     for _ in range(ai[L.AI_N_BY_DIMS + 4]):
         t = ai[U(j)]
         j += 1
@@ -317,20 +327,10 @@ def _term_sums(af: Arr, ai: IArr) -> None:
             u1 = 1.0 - w1
             u2 = 1.0 - w2
             u3 = 1.0 - w3
-        # two trilinear blocks (axis 0 low and high), then along axis 0; a step of 0 (an
-        # axis of one breakpoint) reads the same value twice
+        # two trilinear blocks (axis 0 low and high), then along axis 0
         o = ai[U(r + L.TR_VALUES)] + base
-        c00 = af[U(o)] * u3 + af[U(o + d3)] * w3
-        c01 = af[U(o + s2)] * u3 + af[U(o + s2 + d3)] * w3
-        c10 = af[U(o + s1)] * u3 + af[U(o + s1 + d3)] * w3
-        c11 = af[U(o + s1 + s2)] * u3 + af[U(o + s1 + s2 + d3)] * w3
-        lo = (c00 * u2 + c01 * w2) * u1 + (c10 * u2 + c11 * w2) * w1
-        o += s0
-        c00 = af[U(o)] * u3 + af[U(o + d3)] * w3
-        c01 = af[U(o + s2)] * u3 + af[U(o + s2 + d3)] * w3
-        c10 = af[U(o + s1)] * u3 + af[U(o + s1 + d3)] * w3
-        c11 = af[U(o + s1 + s2)] * u3 + af[U(o + s1 + s2 + d3)] * w3
-        hi = (c00 * u2 + c01 * w2) * u1 + (c10 * u2 + c11 * w2) * w1
+        lo = _trilinear(af, o, s1, s2, d3, u1, w1, u2, w2, u3, w3)
+        hi = _trilinear(af, o + s0, s1, s2, d3, u1, w1, u2, w2, u3, w3)
         af[U(o_tv + t)] = lo * u0 + hi * w0
     o_out = ai[L.AI_SUMS]
     k = ai[L.AI_BY_SLOT]

@@ -342,21 +342,26 @@ class Simulation:
         return 1 + len(self.x) + L.N_ACT + len(self.y) + L.N_ENV
 
     def history_from(self, hist: Arr, first_event: int, wall_s: float, steps: int, *,
-                     copy: bool = True) -> History:
-        """Wrap recorded rows (t, x, act, y, env) into a :class:`History` (``copy=False``:
-        views into ``hist``, valid while it is)."""
+                     y_columns: tuple[int, ...] | None = None) -> History:
+        """Wrap recorded rows into a :class:`History`: rows of t, x, act, y, env, copied;
+        or, with ``y_columns``, the summary-only rows of t, x and those outputs
+        (:func:`terminal_sim_ros.runner.run_summary`), as views into ``hist``, valid while
+        it is."""
         nx = len(self.x)
+        events = self.event_list(first_event)
+        if y_columns is not None:
+            none = hist[:, 0:0]
+            return History(
+                time_s=hist[:, 0], x=hist[:, 1:1 + nx], act=none, y=hist[:, 1 + nx:],
+                env=none, events=events, peaks=self.peaks.copy(), wall_s=wall_s,
+                steps=steps, leg_names=self.leg_names, point_names=self.point_names,
+                y_columns=y_columns)
         ny = len(self.y)
         o = 1 + nx + L.N_ACT
-
-        def part(a: Arr) -> Arr:
-            return a.copy() if copy else a
-
         return History(
-            time_s=part(hist[:, 0]), x=part(hist[:, 1:1 + nx]),
-            act=part(hist[:, 1 + nx:o]), y=part(hist[:, o:o + ny]),
-            env=part(hist[:, o + ny:o + ny + L.N_ENV]),
-            events=self.event_list(first_event), peaks=self.peaks.copy(), wall_s=wall_s,
+            time_s=hist[:, 0].copy(), x=hist[:, 1:1 + nx].copy(), act=hist[:, 1 + nx:o].copy(),
+            y=hist[:, o:o + ny].copy(), env=hist[:, o + ny:o + ny + L.N_ENV].copy(),
+            events=events, peaks=self.peaks.copy(), wall_s=wall_s,
             steps=steps, leg_names=self.leg_names, point_names=self.point_names)
 
     def event_list(self, first: int = 0) -> tuple[Event, ...]:

@@ -142,6 +142,16 @@ def _enter(ps: Arr, mode: int, t: float) -> int:
 
 
 @njit(cache=True, error_model='numpy', inline='always')
+def _enter_flare(ps: Arr, t: float, throttle: float, h_main: float) -> int:
+    """The flare from here: power fading from ``throttle``, the height and time of entry
+    kept for the fade."""
+    ps[P.PS_THR_FLARE] = throttle
+    ps[P.PS_H_FLARE] = max(h_main, 0.1)
+    ps[P.PS_T_FLARE] = t
+    return _enter(ps, MODE_FLARE, t)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
 def _enter_touchdown(ps: Arr, t: float, theta: float, phi: float) -> int:
     """First wheel on the runway: hold the pitch and the bank (the upwind wheel down)."""
     ps[P.PS_THETA_CMD] = theta
@@ -463,21 +473,15 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             ps[P.PS_BRAKE] = 0.0
         else:
             # airborne: power off and land ahead
-            mode = _enter(ps, MODE_FLARE, t)
-            ps[P.PS_THR_FLARE] = 0.0
-            ps[P.PS_H_FLARE] = max(h_main, 0.1)
-            ps[P.PS_T_FLARE] = t
+            mode = _enter_flare(ps, t, 0.0, h_main)
     elif mode == MODE_APPROACH:
         h_flare = _clip(pp[P.PP_TAU_FLARE] * (vz - pp[P.PP_SINK_TD]),
                         pp[P.PP_H_FLARE_MIN], pp[P.PP_H_FLARE_MAX])
         if any_wheel:
             mode = _enter_touchdown(ps, t, theta, phi)
         elif h_main < h_flare:
-            mode = _enter(ps, MODE_FLARE, t)
             ps[P.PS_THR_CMD] = act[L.A_THROTTLE]
-            ps[P.PS_THR_FLARE] = act[L.A_THROTTLE]
-            ps[P.PS_H_FLARE] = max(h_main, 0.1)
-            ps[P.PS_T_FLARE] = t
+            mode = _enter_flare(ps, t, act[L.A_THROTTLE], h_main)
     elif mode == MODE_FLARE or mode == MODE_DECRAB:
         if any_wheel:
             mode = _enter_touchdown(ps, t, theta, phi)
@@ -486,11 +490,8 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
     elif (mode == MODE_TOUCHDOWN or mode == MODE_DEROTATION or mode == MODE_ROLLOUT) \
             and _bounced(pp, ps, t, any_wheel, h_main):
         # airborne again: back to the flare from here, power as it is
-        mode = _enter(ps, MODE_FLARE, t)
         ps[P.PS_THR_CMD] = act[L.A_THROTTLE]
-        ps[P.PS_THR_FLARE] = act[L.A_THROTTLE]
-        ps[P.PS_H_FLARE] = max(h_main, 0.1)
-        ps[P.PS_T_FLARE] = t
+        mode = _enter_flare(ps, t, act[L.A_THROTTLE], h_main)
     elif mode == MODE_TOUCHDOWN or mode == MODE_DEROTATION:
         if c_nose and all_main:
             mode = _enter(ps, MODE_ROLLOUT, t)

@@ -76,18 +76,17 @@ def case_scenario(base: Scenario, case: Case) -> Scenario:
 def summary_row(case: Case, summary: dict[str, Any], *, inputs: Row | None = None) -> Row:
     """The result row of a finished run (``inputs``: its input columns, default the grid's)."""
     td = summary['touchdown']
-    rollout = summary['rollout_distance_m']
     row = dict(inputs) if inputs is not None else _inputs(case)
     row.update(
         status='ok', error='',
         min_wingtip_clearance_m=float(min(summary['clearance_min_m'][p] for p in TIPS)),
         max_lateral_gear_load_n=float(max(g['max_lateral_n']
                                           for g in summary['gear'].values())),
-        touchdown_sink_mps=float(td['sink_rate_mps']) if td is not None else math.nan,
+        touchdown_sink_mps=_number(td['sink_rate_mps'] if td is not None else None),
         stopped=bool(summary['stopped']),
         strikes=';'.join(str(s['point']) for s in summary['strikes']),
         max_lateral_deviation_m=_number(summary['max_lateral_deviation_m']),
-        rollout_distance_m=float(rollout) if rollout is not None else math.nan,
+        rollout_distance_m=_number(summary['rollout_distance_m']),
     )
     return row
 

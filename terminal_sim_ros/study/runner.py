@@ -299,11 +299,21 @@ def batch_size(cases: int, workers: int) -> int:
     return max(1, min(MAX_BATCH, cases // (4 * max(1, workers))))
 
 
+_BLAS_LIMITED = False
+
+
 def run_batch(run_case: Any, cases: list[Case]) -> list[Row]:
-    """Run several cases in one task (a worker's unit of work), BLAS on one thread; rows in
-    case order."""
-    with one_blas_thread():
-        return [run_case(case) for case in cases]
+    """Run several cases in one task (a worker's unit of work); rows in case order.
+
+    The first task in a worker process limits BLAS to one thread for the rest of its life
+    (a worker started by Dask's nanny has that from its environment already); limiting and
+    restoring around every task cost 2-5 ms a task (threadpoolctl scans the loaded
+    libraries each time)."""
+    global _BLAS_LIMITED
+    if not _BLAS_LIMITED:
+        one_blas_thread()
+        _BLAS_LIMITED = True
+    return [run_case(case) for case in cases]
 
 
 def warm_worker() -> float:
