@@ -145,6 +145,29 @@ def test_model_term_sums_equal_interp_packed_on_random_points() -> None:
         assert interp_packed(meta, bp, vals, 1, x) == pytest.approx(ref, rel=1e-10, abs=1e-12)
 
 
+def test_locating_from_any_hint_gives_the_bisections_index_and_weight() -> None:
+    """The model starts each axis search from the interval of its previous evaluation
+    (``_locate_from``); index and weight must be the bisection's bit for bit whatever the
+    hint: right, a neighbour, far, out of range, at and between breakpoints, at and beyond
+    the ends, NaN."""
+    from terminal_sim_ros.core.tables import _locate, _locate_from
+    rng = np.random.default_rng(11)
+    pad = 3
+    for n in (1, 2, 3, 9, 43):
+        bp = np.concatenate((np.full(pad, 99.0), _grid(rng, n, -0.3, 0.5) if n > 1
+                             else np.array([0.1])))
+        grid = bp[pad:]
+        xs = np.concatenate((grid, rng.uniform(-0.5, 0.7, 200),
+                             (grid[:-1] + grid[1:]) / 2.0, [-1.0, 1.0, math.nan]))
+        for x in xs:
+            want = _locate(bp, pad, n, float(x))
+            for hint in range(-2, n + 2):
+                got = _locate_from(bp, pad, n, float(x), hint)
+                assert got[0] == want[0], (n, x, hint)
+                assert got[1] == want[1] or (math.isnan(got[1]) and math.isnan(want[1])), \
+                    (n, x, hint)
+
+
 def test_shared_axes_dedups_equal_axes_only() -> None:
     """Same variable and breakpoints: one axis; another grid or variable: a separate one."""
     rng = np.random.default_rng(5)
