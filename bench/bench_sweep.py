@@ -17,11 +17,14 @@ peer's Python pilot every step.
   table written as cases finish), two ways:
 
   * ``in process``: ``--workers 1`` (no Dask), the bench process already warm;
-  * ``Dask N``: a :func:`~terminal_sim_ros.study.runner.local_cluster` of N worker
-    processes, timed as ``cluster start`` (scheduler and workers up, workers warmed) and
-    ``sweep`` (every case on the started cluster); for N >= 2 the total is what
-    ``terminal-sim sweep --workers N`` costs end to end, less the interpreter start
-    (``--workers 1`` runs in process, without Dask);
+  * ``Dask N``: for N >= 2 ``run_sweep(..., workers=N)``, which starts a local cluster of
+    N worker processes (:func:`~terminal_sim_ros.study.runner.local_cluster`), runs every
+    case on it and closes it: what ``terminal-sim sweep --workers N`` costs end to end,
+    less the interpreter start; for N = 1 (``--workers 1`` runs in process, without Dask)
+    a one-worker local cluster started here, the sweep run on it by address
+    (``--scheduler``) and closed. Split into ``cluster start`` (scheduler and workers up,
+    workers warmed: ``SweepResult.start_s``, plus the start here for N = 1) and ``sweep``
+    (the rest: every case, the table, the cluster's close);
 
 - JSBSim: ``bench/jsbsim_peer.py`` ``landing_batch(count, 200, processes)`` with the same
   crosswinds (from the right; the L17 pilot flies 35 +- 1 m/s from 30 +- 2 m, seeded): 1
@@ -61,7 +64,7 @@ import jsbsim_peer  # noqa: E402
 
 from terminal_sim_ros.study import load_sweep, run_sweep  # noqa: E402
 from terminal_sim_ros.study.grid import base_scenario, case_scenario, expand  # noqa: E402
-from terminal_sim_ros.study.runner import local_cluster, warm_worker  # noqa: E402
+from terminal_sim_ros.study.runner import local_cluster  # noqa: E402
 
 RATE_HZ = 200.0
 APPROACH_SPEED_MPS = 33.0
@@ -126,23 +129,26 @@ def ours_in_process(spec_path: Path, work: Path, count: int) -> dict[str, Any]:
 
 
 def ours_dask(spec_path: Path, work: Path, count: int, workers: int) -> dict[str, Any]:
-    """A fresh local cluster of ``workers`` processes: start and warm-up of the workers
-    (timed apart), then the sweep on it (which finds the workers warm)."""
+    """The sweep on a fresh local cluster of ``workers`` processes, as ``terminal-sim sweep
+    --workers N`` runs it: one :func:`run_sweep` call, which starts, warms and closes the
+    cluster (its start timed apart, ``SweepResult.start_s``)."""
     out = Path(tempfile.mkdtemp(prefix=f'dask{workers}_', dir=work))
-    from distributed import Client
     c0, t0 = _cpu_s(), time.perf_counter()
-    cluster = local_cluster(workers)
-    with Client(cluster) as client:
-        client.run(warm_worker)
-    t1 = time.perf_counter()
-    try:
-        res = run_sweep(load_sweep(spec_path), out, scheduler=cluster.scheduler_address,
-                        workers=workers, progress=False)
-    finally:
-        t2 = time.perf_counter()
-        cluster.close()
-    return {'wall_s': t2 - t0, 'start_s': t1 - t0, 'sweep_s': t2 - t1, 'cpu_s': _cpu_s() - c0,
-            **_check(res.table, count)}
+    if workers >= 2:
+        res = run_sweep(load_sweep(spec_path), out, workers=workers, progress=False)
+        start = res.start_s
+    else:
+        cluster = local_cluster(1)
+        started = time.perf_counter() - t0
+        try:
+            res = run_sweep(load_sweep(spec_path), out, scheduler=cluster.scheduler_address,
+                            workers=1, progress=False)
+        finally:
+            cluster.close()
+        start = started + res.start_s
+    wall = time.perf_counter() - t0
+    return {'wall_s': wall, 'start_s': start, 'sweep_s': wall - start,
+            'cpu_s': _cpu_s() - c0, **_check(res.table, count)}
 
 
 def jsbsim_batch(count: int, processes: int) -> dict[str, Any]:
@@ -229,7 +235,9 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix='bench_sweep_') as tmp:
         work = Path(tmp)
         spec_path = write_spec(work, count, args.rollout)
-        # warm this process (imports, numba cache) and the JSBSim module outside the timing
+        # warm this process (imports, Dask's included, numba cache) and the JSBSim module
+        # outside the timing, as the interpreter start is
+        import distributed  # noqa: F401
         run_sweep(load_sweep(write_spec(Path(tempfile.mkdtemp(dir=work)), 2, args.rollout)),
                   work / 'warm', workers=1, progress=False)
         jsbsim_peer.landing_batch(1, RATE_HZ, 1)

@@ -74,6 +74,9 @@ class SweepResult:
         parquet: the Parquet results file.
         csv: the CSV copy.
         wall_s: wall time of this call (s).
+        start_s: the part of ``wall_s`` before the first case was handed to Dask: the
+            local cluster's start or the connection to the scheduler, and the workers'
+            warm-up (s); 0 for a sweep in this process.
         summary: the Monte Carlo summary (also in ``DIR/summary.json``), None for a grid.
     """
 
@@ -84,6 +87,7 @@ class SweepResult:
     csv: Path
     wall_s: float
     summary: dict[str, Any] | None = None
+    start_s: float = 0.0
 
 
 def make_table(rows: list[Row], columns: tuple[str, ...] = COLUMNS) -> pd.DataFrame:
@@ -193,7 +197,7 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
                 rows[str(rec['case_id'])] = {k: rec[k] for k in columns}
     reused = len(rows)
     todo = [c for c in cases if c['case_id'] not in rows]
-    state = {'pending': 0, 'last': time.perf_counter()}
+    state = {'pending': 0, 'last': time.perf_counter(), 'start_s': 0.0}
     stream: IO[str] | None
     if isinstance(progress, bool):
         stream = sys.stderr if progress else None
@@ -226,8 +230,12 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
                 for case in todo:
                     finish(run_case(case))
         else:
+            def started() -> None:
+                state['start_s'] = time.perf_counter() - t0
+
             _run_dask(todo, finish, run_case, scheduler=scheduler, workers=workers,
-                      mc=isinstance(spec, MonteCarloSpec), start_method=start_method)
+                      mc=isinstance(spec, MonteCarloSpec), start_method=start_method,
+                      started=started)
     finally:
         flush()
     table = make_table([rows[i] for i in order if i in rows], columns)
@@ -238,7 +246,7 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
         tmp.write_text(json.dumps(summary, indent=2, allow_nan=True) + '\n')
         os.replace(tmp, out / SUMMARY_NAME)
     return SweepResult(table, len(todo), reused, parquet, csv, time.perf_counter() - t0,
-                       summary)
+                       summary, state['start_s'])
 
 
 START_METHODS = ('fork', 'spawn', 'forkserver')
@@ -261,6 +269,12 @@ def local_cluster(workers: int, start_method: str | None = None) -> Any:
     for these workers. Forked workers start from a copy of this process, which then holds
     only Dask's own threads; ``spawn`` starts clean interpreters. The cluster runs with
     :data:`QUIET_CLUSTER`'s settings.
+
+    The workers run BLAS on one thread: spawned ones from Dask's pre-spawn environment
+    (``OPENBLAS_NUM_THREADS=1`` ...), forked ones from their warm-up or first task
+    (:func:`limit_blas`). This process's thread pools are left as they are: limiting them
+    while the workers fork and restoring them after started two fresh OpenBLAS threads here
+    that burned 70-90 ms of CPU while the workers ran their first cases.
     """
     import dask
     from distributed import LocalCluster
@@ -268,11 +282,8 @@ def local_cluster(workers: int, start_method: str | None = None) -> Any:
     if method not in START_METHODS:
         raise SweepError(f'start method must be one of {", ".join(START_METHODS)}, '
                          f'got {method!r}')
-    # BLAS on one thread in the workers: spawned ones get it from Dask's pre-spawn
-    # environment (OPENBLAS_NUM_THREADS=1 ...), forked ones inherit it from this process,
-    # whose thread pools are limited while they start (and restored after)
     with dask.config.set({'distributed.worker.multiprocessing-method': method,
-                          **QUIET_CLUSTER}), one_blas_thread():
+                          **QUIET_CLUSTER}):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                             host=LOOPBACK, dashboard_address=None, protocol='tcp')
 
@@ -302,17 +313,21 @@ def batch_size(cases: int, workers: int) -> int:
 _BLAS_LIMITED = False
 
 
-def run_batch(run_case: Any, cases: list[Case]) -> list[Row]:
-    """Run several cases in one task (a worker's unit of work); rows in case order.
-
-    The first task in a worker process limits BLAS to one thread for the rest of its life
-    (a worker started by Dask's nanny has that from its environment already); limiting and
-    restoring around every task cost 2-5 ms a task (threadpoolctl scans the loaded
-    libraries each time)."""
+def limit_blas() -> None:
+    """Limit BLAS to one thread in this process for the rest of its life, the first time
+    it is called here (a worker's warm-up or first task: a worker started by Dask's nanny
+    with ``spawn`` has that from its environment already). Limiting and restoring around
+    every task cost 2-5 ms a task (threadpoolctl scans the loaded libraries each time)."""
     global _BLAS_LIMITED
     if not _BLAS_LIMITED:
         one_blas_thread()
         _BLAS_LIMITED = True
+
+
+def run_batch(run_case: Any, cases: list[Case]) -> list[Row]:
+    """Run several cases in one task (a worker's unit of work); rows in case order. BLAS
+    runs on one thread from then on in this process (:func:`limit_blas`)."""
+    limit_blas()
     return [run_case(case) for case in cases]
 
 
@@ -323,9 +338,11 @@ def warm_worker() -> float:
     on), so the first case of the worker is not slower than the others; nothing if the
     loop is loaded already in this process (an earlier warm-up or case here, or in the
     process a forked worker was forked from: a two-worker cluster is then warm 35-60 ms
-    sooner). Returns the seconds it took.
+    sooner). BLAS runs on one thread from then on in this process (:func:`limit_blas`).
+    Returns the seconds it took.
     """
     t0 = time.perf_counter()
+    limit_blas()
     from terminal_sim_ros.runner import loop_ready, run_scenario
     if loop_ready():
         return 0.0
@@ -335,7 +352,8 @@ def warm_worker() -> float:
 
 
 def _run_dask(todo: list[Case], finish: Any, run_case: Any, *, scheduler: str | None,
-              workers: int, mc: bool, start_method: str | None = None) -> None:
+              workers: int, mc: bool, start_method: str | None = None,
+              started: Any = None) -> None:
     from distributed import as_completed
     client, cluster = _connect(scheduler, workers, start_method)
     try:
@@ -347,12 +365,14 @@ def _run_dask(todo: list[Case], finish: Any, run_case: Any, *, scheduler: str | 
         size = batch_size(len(todo), n_workers)
         tag = uuid.uuid4().hex[:8]
         by_key: dict[str, list[Case]] = {}
-        futures = []
         for first in range(0, len(todo), size):
             batch = todo[first:first + size]
-            key = f'terminal-sim-cases-{batch[0]["case_id"]}-{len(batch)}-{tag}'
-            by_key[key] = batch
-            futures.append(client.submit(run_batch, run_case, batch, key=key, pure=False))
+            by_key[f'terminal-sim-cases-{batch[0]["case_id"]}-{len(batch)}-{tag}'] = batch
+        if started is not None:
+            started()
+        # one graph for every task: a submit per task costs the scheduler an update each
+        futures = client.map(run_batch, [run_case] * len(by_key), list(by_key.values()),
+                             key=list(by_key), pure=False)
         for fut in as_completed(futures):
             try:
                 rows = fut.result()

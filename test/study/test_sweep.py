@@ -40,6 +40,8 @@ def cluster_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, pd.Data
     tmp = tmp_path_factory.mktemp('cluster')
     res = run_sweep(load_sweep(_spec(tmp)), tmp / 'out', workers=2, progress=False)
     assert res.ran == 4 and res.reused == 0
+    # the cluster's start and warm-up are a part of the call's time, reported apart
+    assert 0.0 < res.start_s < res.wall_s
     return tmp, res.table
 
 
@@ -96,6 +98,7 @@ def test_in_process_and_cluster_give_the_same_table(
     local = run_sweep(load_sweep(_spec(tmp_path)), tmp_path / 'out', workers=1,
                       progress=False)
     pd.testing.assert_frame_equal(local.table, table, check_exact=True)
+    assert local.start_s == 0.0
 
 
 def test_a_case_without_trim_is_a_failed_row_and_is_retried(tmp_path: Path) -> None:
@@ -227,6 +230,39 @@ def test_workers_warm_once_and_forked_ones_inherit_the_loaded_loop() -> None:
             cluster.close()
         assert (took > 0.0) == first, method
         assert again == 0.0, method
+
+
+def _warm_with_two_blas_threads() -> list[int]:
+    """In a worker: BLAS back at two threads and not yet limited, then the warm-up; the
+    thread count of every BLAS pool after it."""
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from terminal_sim_ros.study import runner
+    runner._BLAS_LIMITED = False
+    threadpool_limits(2)
+    runner.warm_worker()
+    return [int(p['num_threads']) for p in threadpool_info()]
+
+
+def test_warm_up_limits_a_workers_blas_and_a_local_cluster_leaves_this_process_alone(
+        tmp_path: Path) -> None:
+    """A worker runs BLAS on one thread once warmed (forked workers inherit this process's
+    pools); starting and closing a local cluster does not touch this process's pools."""
+    from distributed import Client
+    from threadpoolctl import threadpool_info
+
+    from terminal_sim_ros.study.runner import local_cluster
+    before = [int(p['num_threads']) for p in threadpool_info()]
+    cluster = local_cluster(1, 'fork')
+    try:
+        with Client(cluster) as client:
+            (pools,) = client.run(_warm_with_two_blas_threads).values()
+    finally:
+        cluster.close()
+    assert pools and all(n == 1 for n in pools)
+    run_sweep(load_sweep(_spec(tmp_path, speeds='[33.0]', crosswinds='[0.0]')),
+              tmp_path / 'out', workers=2, progress=False)
+    assert [int(p['num_threads']) for p in threadpool_info()] == before
 
 
 def _case_that_breaks_the_task(case: dict) -> dict:
