@@ -270,11 +270,14 @@ def local_cluster(workers: int, start_method: str | None = None) -> Any:
     only Dask's own threads; ``spawn`` starts clean interpreters. The cluster runs with
     :data:`QUIET_CLUSTER`'s settings.
 
-    The workers run BLAS on one thread: spawned ones from Dask's pre-spawn environment
-    (``OPENBLAS_NUM_THREADS=1`` ...), forked ones from their warm-up or first task
-    (:func:`limit_blas`). This process's thread pools are left as they are: limiting them
-    while the workers fork and restoring them after started two fresh OpenBLAS threads here
-    that burned 70-90 ms of CPU while the workers ran their first cases.
+    BLAS in the workers: spawned ones run it on one thread (Dask's pre-spawn environment,
+    ``OPENBLAS_NUM_THREADS=1`` ...); forked ones start without BLAS threads, and a case
+    starts none (a landing's linear algebra is too small for OpenBLAS to thread: tested).
+    Neither this process's thread pools nor the workers' are touched: limiting them in a
+    forked process makes OpenBLAS start its threads there, which then spin for a while
+    (measured: 0.2 s of CPU in half a second after a limit in a forked process; limiting
+    here around the fork and restoring after left 70-90 ms of spinning here, and 60 ms in
+    each worker, while the workers ran their first cases).
     """
     import dask
     from distributed import LocalCluster
@@ -310,24 +313,9 @@ def batch_size(cases: int, workers: int) -> int:
     return max(1, min(MAX_BATCH, cases // (4 * max(1, workers))))
 
 
-_BLAS_LIMITED = False
-
-
-def limit_blas() -> None:
-    """Limit BLAS to one thread in this process for the rest of its life, the first time
-    it is called here (a worker's warm-up or first task: a worker started by Dask's nanny
-    with ``spawn`` has that from its environment already). Limiting and restoring around
-    every task cost 2-5 ms a task (threadpoolctl scans the loaded libraries each time)."""
-    global _BLAS_LIMITED
-    if not _BLAS_LIMITED:
-        one_blas_thread()
-        _BLAS_LIMITED = True
-
-
 def run_batch(run_case: Any, cases: list[Case]) -> list[Row]:
-    """Run several cases in one task (a worker's unit of work); rows in case order. BLAS
-    runs on one thread from then on in this process (:func:`limit_blas`)."""
-    limit_blas()
+    """Run several cases in one task (a worker's unit of work); rows in case order. The
+    worker's BLAS pools are left alone (:func:`local_cluster`)."""
     return [run_case(case) for case in cases]
 
 
@@ -338,11 +326,9 @@ def warm_worker() -> float:
     on), so the first case of the worker is not slower than the others; nothing if the
     loop is loaded already in this process (an earlier warm-up or case here, or in the
     process a forked worker was forked from: a two-worker cluster is then warm 35-60 ms
-    sooner). BLAS runs on one thread from then on in this process (:func:`limit_blas`).
-    Returns the seconds it took.
+    sooner). Returns the seconds it took.
     """
     t0 = time.perf_counter()
-    limit_blas()
     from terminal_sim_ros.runner import loop_ready, run_scenario
     if loop_ready():
         return 0.0

@@ -232,22 +232,32 @@ def test_workers_warm_once_and_forked_ones_inherit_the_loaded_loop() -> None:
         assert again == 0.0, method
 
 
-def _warm_with_two_blas_threads() -> list[int]:
-    """In a worker: BLAS back at two threads and not yet limited, then the warm-up; the
-    thread count of every BLAS pool after it."""
-    from threadpoolctl import threadpool_info, threadpool_limits
+def _native_threads_after_a_case() -> tuple[set[int], set[int]]:
+    """In a worker: the threads that are not Python threads (BLAS pools start such threads)
+    before and after a warm-up and a case."""
+    import os
+    import threading
 
-    from terminal_sim_ros.study import runner
-    runner._BLAS_LIMITED = False
-    threadpool_limits(2)
+    from terminal_sim_ros.study import grid, runner
+
+    def native() -> set[int]:
+        python = {t.native_id for t in threading.enumerate()}
+        return {int(t) for t in os.listdir('/proc/self/task')} - python
+
+    before = native()
     runner.warm_worker()
-    return [int(p['num_threads']) for p in threadpool_info()]
+    runner.run_batch(grid.run_case, [{'case_id': 'v33_xw8', 'approach_speed_mps': 33.0,
+                                      'crosswind_mps': 8.0}])
+    return before, native()
 
 
-def test_warm_up_limits_a_workers_blas_and_a_local_cluster_leaves_this_process_alone(
+@pytest.mark.skipif(not Path('/proc/self/task').is_dir(), reason='needs /proc')
+def test_workers_start_no_blas_threads_and_a_cluster_leaves_this_process_alone(
         tmp_path: Path) -> None:
-    """A worker runs BLAS on one thread once warmed (forked workers inherit this process's
-    pools); starting and closing a local cluster does not touch this process's pools."""
+    """A forked worker runs its warm-up and a case without starting a thread outside
+    Python (OpenBLAS starts its pool's threads only when told to limit it, or for big
+    products), and starting and closing a local cluster leaves this process's BLAS pools
+    as they were."""
     from distributed import Client
     from threadpoolctl import threadpool_info
 
@@ -256,10 +266,10 @@ def test_warm_up_limits_a_workers_blas_and_a_local_cluster_leaves_this_process_a
     cluster = local_cluster(1, 'fork')
     try:
         with Client(cluster) as client:
-            (pools,) = client.run(_warm_with_two_blas_threads).values()
+            (threads,) = client.run(_native_threads_after_a_case).values()
     finally:
         cluster.close()
-    assert pools and all(n == 1 for n in pools)
+    assert threads[1] == threads[0]
     run_sweep(load_sweep(_spec(tmp_path, speeds='[33.0]', crosswinds='[0.0]')),
               tmp_path / 'out', workers=2, progress=False)
     assert [int(p['num_threads']) for p in threadpool_info()] == before
