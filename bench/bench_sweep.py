@@ -155,7 +155,8 @@ def jsbsim_batch(count: int, processes: int) -> dict[str, Any]:
     """JSBSim's L17: ``count`` piloted landings to a stop at 200 Hz on ``processes``."""
     c0 = _cpu_s()
     b = jsbsim_peer.landing_batch(count, RATE_HZ, processes, crosswinds_mps=crosswinds(count))
-    return {'wall_s': b['wall_s'], 'cpu_s': _cpu_s() - c0, 'all_stopped': b['all_stopped'], 'stopped': b['n_stopped'],
+    return {'wall_s': b['wall_s'], 'cpu_s': _cpu_s() - c0, 'all_stopped': b['all_stopped'],
+            'stopped': b['n_stopped'],
             'sink_min_mps': b['sink_mps_min'], 'sink_max_mps': b['sink_mps_max'],
             'loop_s_sum': b['landing_loop_s_sum'], 'sim_s_total': b['sim_s_total'],
             'steps_total': b['steps_total']}
