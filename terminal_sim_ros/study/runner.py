@@ -262,7 +262,8 @@ def default_start_method() -> str:
 
 def local_cluster(workers: int, start_method: str | None = None) -> Any:
     """The local Dask cluster of a sweep: ``workers`` processes of one thread each, scheduler
-    and workers on 127.0.0.1 only, no dashboard (close it when done).
+    and workers on 127.0.0.1 only, the scheduler's HTTP server on a free port (close it when
+    done).
 
     ``start_method`` (``fork``, ``spawn`` or ``forkserver``; default
     :func:`default_start_method`) is Dask's ``distributed.worker.multiprocessing-method``
@@ -287,8 +288,10 @@ def local_cluster(workers: int, start_method: str | None = None) -> Any:
                          f'got {method!r}')
     with dask.config.set({'distributed.worker.multiprocessing-method': method,
                           **QUIET_CLUSTER}):
+        # the scheduler always serves HTTP (health, metrics; the dashboard needs bokeh): on a
+        # free loopback port, not 8787, which a second cluster on the machine finds taken
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            host=LOOPBACK, dashboard_address=None, protocol='tcp')
+                            host=LOOPBACK, dashboard_address=f'{LOOPBACK}:0', protocol='tcp')
 
 
 def _connect(scheduler: str | None, workers: int, start_method: str | None = None

@@ -275,6 +275,27 @@ def test_workers_start_no_blas_threads_and_a_cluster_leaves_this_process_alone(
     assert [int(p['num_threads']) for p in threadpool_info()] == before
 
 
+def test_two_local_clusters_at_once_take_free_loopback_ports() -> None:
+    """A sweep's cluster serves its scheduler's HTTP routes on a free loopback port: a second
+    cluster on the machine (another sweep, another user) neither collides nor warns."""
+    import warnings
+    from urllib.parse import urlparse
+
+    from terminal_sim_ros.study.runner import LOOPBACK, local_cluster
+    clusters = []
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter('error')
+            for _ in range(2):
+                clusters.append(local_cluster(1))
+        urls = [urlparse(c.dashboard_link) for c in clusters]
+        assert all(u.hostname == LOOPBACK for u in urls)
+        assert urls[0].port != urls[1].port and 8787 not in {u.port for u in urls}
+    finally:
+        for c in clusters:
+            c.close()
+
+
 def _case_that_breaks_the_task(case: dict) -> dict:
     raise RuntimeError(f'task lost at {case["case_id"]}')
 
