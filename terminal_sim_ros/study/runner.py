@@ -27,6 +27,7 @@ import os
 import sys
 import time
 import uuid
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
@@ -342,7 +343,7 @@ def warm_worker() -> float:
 
 def _run_dask(todo: list[Case], finish: Any, run_case: Any, *, scheduler: str | None,
               workers: int, mc: bool, start_method: str | None = None,
-              started: Any = None) -> None:
+              started: Callable[[], None] | None = None) -> None:
     from distributed import as_completed
     client, cluster = _connect(scheduler, workers, start_method)
     try:
