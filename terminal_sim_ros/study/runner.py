@@ -147,6 +147,25 @@ def _write(table: pd.DataFrame, parquet: Path, csv: Path) -> None:
     os.replace(tmp, csv)
 
 
+BAR_WIDTH = 30
+"""Characters of the progress bar a sweep draws on a terminal."""
+
+
+def _progress_bar(done: int, total: int, failed: int, elapsed_s: float, working_s: float,
+                  row: Row) -> str:
+    """The progress bar's line, to be drawn over the last one (``\\r``, no newline): the bar,
+    cases done of the total, failures, time so far, the time left at the rate of the
+    ``working_s`` since the first case was handed out, and the case just finished."""
+    def secs(x: float) -> str:
+        return f'{x:.1f} s' if x < 10.0 else f'{x:.0f} s'
+
+    filled = BAR_WIDTH * done // max(total, 1)
+    left = secs(working_s * (total - done) / done) + ' left' if done else '-'
+    return (f'\rterminal-sim sweep: [{"#" * filled}{"." * (BAR_WIDTH - filled)}] '
+            f'{done:{len(str(total))}d}/{total}, {failed} failed, {secs(elapsed_s)}, '
+            f'{left}, {row["case_id"]}\033[K')
+
+
 def _progress_line(done: int, total: int, row: Row) -> str:
     if row['status'] == 'ok':
         what = (f'ok, wingtip {row["min_wingtip_clearance_m"]:.2f} m, lateral gear '
@@ -171,7 +190,9 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
         flush_every: finished cases between writes of the table (default: by time).
         flush_interval_s: least time between writes while cases finish, when
             ``flush_every`` is None (s); the table is always written at the end.
-        progress: where a line per finished case goes (True: stderr, False: nowhere).
+        progress: where the progress goes (True: stderr, False: nowhere): on a terminal a
+            bar redrawn in place, with the time left, and a line per failed case; else a
+            line per finished case.
         start_method: how a local cluster starts its workers (:func:`local_cluster`).
 
     Raises:
@@ -198,17 +219,31 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
                 rows[str(rec['case_id'])] = {k: rec[k] for k in columns}
     reused = len(rows)
     todo = [c for c in cases if c['case_id'] not in rows]
-    state = {'pending': 0, 'last': time.perf_counter(), 'start_s': 0.0}
+    state = {'pending': 0, 'last': time.perf_counter(), 'start_s': 0.0, 'failed': 0}
     stream: IO[str] | None
     if isinstance(progress, bool):
         stream = sys.stderr if progress else None
     else:
         stream = progress
+    # on a terminal one bar redrawn in place (a failed case still gets its own line), else
+    # (a log file, a pipe) a line per case
+    bar = stream is not None and bool(getattr(stream, 'isatty', lambda: False)())
 
     def finish(row: Row) -> None:
         rows[row['case_id']] = row
         if stream is not None:
-            stream.write(_progress_line(len(rows) - reused, len(todo), row))
+            done = len(rows) - reused
+            if not bar:
+                stream.write(_progress_line(done, len(todo), row))
+            else:
+                if row['status'] != 'ok':
+                    state['failed'] += 1
+                    stream.write('\r\033[K' + _progress_line(done, len(todo), row))
+                now = time.perf_counter() - t0
+                stream.write(_progress_bar(done, len(todo), int(state['failed']), now,
+                                           now - state['start_s'], row))
+                if done == len(todo):
+                    stream.write('\n')
             stream.flush()
         state['pending'] += 1
         if flush_every is not None:

@@ -3,6 +3,7 @@ rows, the same table in process and on the cluster, the spec loader and the comm
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import pandas as pd
@@ -112,6 +113,34 @@ def test_a_case_without_trim_is_a_failed_row_and_is_retried(tmp_path: Path) -> N
     assert t.loc['v33_xw0', 'status'] == 'ok'
     again = run_sweep(spec, tmp_path / 'out', workers=1, progress=False)
     assert again.ran == 1 and again.reused == 1          # only the failed case
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_is_a_bar_on_a_terminal_and_a_line_per_case_elsewhere(tmp_path: Path) -> None:
+    """On a terminal one bar redrawn in place (carriage return, erase to the end of line),
+    with the cases done and the failures, a failed case also on a line of its own, and a
+    newline at the end; in a log (not a terminal) a line per case and no control
+    characters."""
+    spec = load_sweep(_spec(tmp_path, speeds='[12.0, 33.0]', crosswinds='[0.0]'))
+    term = _Terminal()
+    run_sweep(spec, tmp_path / 'tty', workers=1, progress=term)
+    out = term.getvalue()
+    draws = out.split('\r')[1:]
+    assert len(draws) == 3                    # the failed line, then a bar for each case
+    assert draws[0].startswith('\033[K') and 'v12_xw0 failed: ' in draws[0]
+    assert '[###############...............] 1/2, 1 failed' in draws[1]
+    assert '[##############################] 2/2, 1 failed' in draws[2]
+    assert 'v33_xw0' in draws[2] and out.endswith('\033[K\n')
+    log = io.StringIO()
+    run_sweep(spec, tmp_path / 'log', workers=1, progress=log)
+    lines = log.getvalue().splitlines()
+    assert len(lines) == 2 and '\r' not in log.getvalue() and '\033' not in log.getvalue()
+    assert lines[0].startswith('terminal-sim sweep: [1/2] v12_xw0 failed: ')
+    assert lines[1].startswith('terminal-sim sweep: [2/2] v33_xw0 ok, wingtip ')
 
 
 def test_a_failed_case_on_the_cluster_is_a_row(tmp_path: Path) -> None:
