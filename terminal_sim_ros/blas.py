@@ -1,11 +1,13 @@
-"""BLAS on one thread (threadpoolctl), for the parts of the project that run several
-processes on the machine's cores.
+"""BLAS on one thread (threadpoolctl), where linear algebra runs while other processes share
+the machine's cores: the lattice build's workers, and a sweep run in this process.
 
-The model's and the lattice's linear algebra is small (2 x 2 and 12 x 12 systems a landing
-case, a few hundred unknowns a lattice solve): a multithreaded OpenBLAS gains nothing on
-them, and after each call its idle threads spin and compete with the work of the process
-and of its siblings for the cores (measured: a forked Dask worker ran a sweep's landings
-40-90 % slower, the lattice build took 66 s on one process instead of 23 s).
+A multithreaded OpenBLAS gains nothing on the project's matrices (12 x 12 systems a
+landing case, a few hundred unknowns a lattice solve) and its idle threads spin, competing
+with the work for the cores (the lattice build took 66 s on one process instead of 23 s).
+Do not call it in a forked process that has not started BLAS threads (a forked Dask
+worker): there the limit itself makes OpenBLAS start its threads, which then spin (0.2 s
+of CPU in half a second, measured); such a process left alone starts none for small
+systems (:func:`terminal_sim_ros.study.runner.local_cluster`).
 """
 
 from __future__ import annotations

@@ -122,11 +122,9 @@ def _locate_from(bp: npt.NDArray[np.float64], off: int, n: int, x: float, hint: 
     one only saves the bisection's steps. The model passes the index of its previous
     evaluation, nearly always right: over ``crosswind_8mps`` (7,564 steps, four
     evaluations each) the interval of alpha changes 31 times, that of the elevator 13.
-    Locating the Navion's nine axes then takes 38 ns instead of 54 ns."""
-    if n == 1 or x <= bp[U(off)]:
-        return 0, 0.0
-    if x >= bp[U(off + n - 1)]:
-        return n - 2, 1.0
+    Locating the Navion's nine axes then takes 38 ns instead of 54 ns. The ends (and one
+    breakpoint, and NaN) are the bisection's business: no interval holds an ``x`` beyond
+    them, at the first breakpoint both give weight 0."""
     if 0 <= hint <= n - 2:
         x0 = bp[U(off + hint)]
         x1 = bp[U(off + hint + 1)]

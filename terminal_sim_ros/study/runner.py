@@ -242,8 +242,6 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
                 now = time.perf_counter() - t0
                 stream.write(_progress_bar(done, len(todo), int(state['failed']), now,
                                            now - state['start_s'], row))
-                if done == len(todo):
-                    stream.write('\n')
             stream.flush()
         state['pending'] += 1
         if flush_every is not None:
@@ -273,6 +271,8 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
                       mc=isinstance(spec, MonteCarloSpec), start_method=start_method,
                       started=started)
     finally:
+        if bar and stream is not None and len(rows) > reused:
+            stream.write('\n')               # the bar's line ends, finished or not
         flush()
     table = make_table([rows[i] for i in order if i in rows], columns)
     summary = None
