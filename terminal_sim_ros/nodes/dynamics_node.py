@@ -24,7 +24,7 @@ answers like the runner's gives the runner's numbers bit for bit.
   the latest valid command and wind (zero-order hold); tick lateness ("jitter") and the
   achieved real-time factor are diagnostics counters.
 
-Commands pass :func:`terminal_sim_ros.nodes.command_filter.filter_command` first: rejected
+Commands pass :func:`terminal_sim_ros.interface.commands.filter_command` first: rejected
 values never reach the physics, clipped ones are counted. The run ends as the runner's does
 (duration, or ``stop_hold_s`` after the stop event); the summary is the runner's
 (:func:`terminal_sim_ros.core.metrics.summarize` over the recorded history), published as
@@ -56,7 +56,7 @@ from terminal_sim_ros.core.integrator import step
 from terminal_sim_ros.core.metrics import summarize
 from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.nodes import conversions as C
-from terminal_sim_ros.nodes.command_filter import REASONS, CommandLimits, filter_command
+from terminal_sim_ros.interface.commands import REASONS, CommandLimits, filter_command
 from terminal_sim_ros.nodes.common import (
     Diagnostics,
     EXIT_FAILED,

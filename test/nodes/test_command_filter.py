@@ -17,7 +17,7 @@ import pytest
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aircraft import ModelOptions, load_aircraft, pack_params
-from terminal_sim_ros.nodes.command_filter import (
+from terminal_sim_ros.interface.commands import (
     REASONS,
     CommandLimits,
     FilterResult,
