@@ -79,8 +79,8 @@ def our_landing_ms(rate_hz: float, reps: int) -> tuple[list[float], dict[str, ob
     summary: dict[str, object] = {}
     for _ in range(reps):
         r = run_scenario(scn, dt_s=1.0 / rate_hz)
-        out.append(r.summary['wall_s'] * 1e3)
-        summary = r.summary
+        out.append(r.summary.wall_s * 1e3)
+        summary = r.summary.to_dict()
     return out, summary
 
 

@@ -175,9 +175,9 @@ def per_landing_profile(spec_path: Path, count: int) -> dict[str, Any]:
         t0 = time.perf_counter()
         s = run_summary(case_scenario(base, case))
         total += time.perf_counter() - t0
-        loop += s['wall_s']
-        sim_s += s['sim_time_s']
-        steps += s['steps']
+        loop += s.wall_s
+        sim_s += s.sim_time_s
+        steps += s.steps
     return {'total_s': total, 'loop_s': loop, 'sim_s': sim_s, 'steps': steps, 'count': count}
 
 

@@ -104,9 +104,9 @@ def _cmd_sim(args: argparse.Namespace) -> int:
         sys.stderr.write(f'terminal-sim: wrote bag {info.path} ({info.message_count} '
                          f'messages, {info.size_bytes / 1e6:.1f} MB)\n')
     if args.json:
-        print(json.dumps(result.summary, indent=2))
+        print(json.dumps(result.summary.to_dict(), indent=2))
     else:
-        print(_format_summary(scn.name, result.summary))
+        print(_format_summary(scn.name, result.summary.to_dict()))
     return 0
 
 

@@ -140,10 +140,10 @@ def _flight_path_rad(cols: dict[str, Arr]) -> Arr:
 
 
 def _touchdown(result: RunResult) -> dict[str, Any]:
-    td = result.summary['touchdown']
+    td = result.summary.to_dict()['touchdown']
     if td is None:
         raise ReportError(f'{result.scenario.name}: no touchdown in '
-                          f'{result.summary["sim_time_s"]:.1f} s, nothing to mark')
+                          f'{result.summary.sim_time_s:.1f} s, nothing to mark')
     return dict(td)
 
 
@@ -206,7 +206,7 @@ def crosswind_figure(result: RunResult, path: Path) -> Path:
     plt = _pyplot()
     from matplotlib import transforms
     cols = result.history.columns()
-    s = result.summary
+    s = result.summary.to_dict()
     td = _touchdown(result)
     rwy = result.scenario.runway
     t, x, y = cols['time_s'], cols['x_rwy_m'], cols['y_rwy_m']
@@ -367,7 +367,7 @@ def contour_figure(grid: SweepGrid, quantity: str, path: Path, weight_n: float) 
 
 # --- numbers ---------------------------------------------------------------------------------
 def _landing_numbers(figure: str, result: RunResult) -> list[Number]:
-    s = result.summary
+    s = result.summary.to_dict()
     td = _touchdown(result)
     run = result.scenario.name
     legs = result.history.leg_names
@@ -548,8 +548,8 @@ def write_report(out_dir: str | os.PathLike[str], *,
 
 def _summary(ge: RunResult, no_ge: RunResult, xw: RunResult,
              worst: dict[str, Any] | None) -> list[str]:
-    a, b, c = (r.summary['touchdown'] for r in (ge, no_ge, xw))
-    tips = min(xw.summary['clearance_min_m'][p] for p in ('left_wingtip', 'right_wingtip'))
+    a, b, c = (r.summary.to_dict()['touchdown'] for r in (ge, no_ge, xw))
+    tips = min(xw.summary.clearance_min_m[p] for p in ('left_wingtip', 'right_wingtip'))
     lines = [f'ground effect: touchdown {a["time_s"]:.2f} s at x {a["x_m"]:.0f} m with, '
              f'{b["time_s"]:.2f} s at x {b["x_m"]:.0f} m without (pitch {a["pitch_deg"]:.1f} '
              f'/ {b["pitch_deg"]:.1f} deg, sink {a["sink_rate_mps"]:.2f} / '

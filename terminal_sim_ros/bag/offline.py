@@ -70,7 +70,7 @@ def write_run_bag(result: RunResult, path: str | os.PathLike[str], *,
     h = result.history
     scn = result.scenario
     cmd = run_commands(result)
-    modes = result.summary.get('pilot_modes')
+    modes = result.summary.pilot_modes
     rows = Rows.from_history(h, cmd).every(result.substeps)
     specs = T.contract(h.leg_names, h.point_names, command=cmd is not None,
                        mode=modes is not None)
@@ -78,8 +78,8 @@ def write_run_bag(result: RunResult, path: str | os.PathLike[str], *,
                           h.point_names)
     encoder = MessageEncoder(specs, h.leg_names, h.point_names)
     times = stamp_ns(rows.time_s)
-    events = [(int(stamp_ns(m['time_s'])), T.MODE, string_message(m['mode']))
-              for m in (modes or [])]
+    events = [(int(stamp_ns(m.time_s)), T.MODE, string_message(m.mode))
+              for m in (modes or ())]
     custom = {'source': 'terminal-sim offline run', 'scenario': scn.name,
               'scenario_file': scn.source, 'dt_s': repr(result.dt_s),
               'control_period_s': repr(result.control_period_s)}

@@ -8,13 +8,13 @@ with the simulation time and serialized by :class:`terminal_sim_ros.bag.messages
 (so live messages are the bytes an offline bag holds); then it advances the integration
 steps of the period holding the command and the wind.
 
-The exchange per period is the one of :func:`terminal_sim_ros.runner.run_loop`
-(:class:`ClosedLoop` is that loop cut at the period boundary): at the period start t_k the
-wind is evaluated at the state x(t_k) (by the wind node from the published odometry and
-airspeed, or in-process with the same compiled ``wind_step``), the pilot computes the
-command from x(t_k) and the outputs y published at t_k (those of the previous step, as the
-runner's pilot reads them), then the physics steps. So a lockstep run with a pilot that
-answers like the runner's gives the runner's numbers bit for bit.
+The node is an adapter between messages and a :class:`terminal_sim_ros.session.Session`,
+which owns the closed loop (:mod:`terminal_sim_ros.session.loop`): at the period start t_k
+the wind is evaluated at the state x(t_k) (by the wind node from the published odometry and
+airspeed, or in-process), the controller (the autoland node, a ``controller_node``, any
+external node) answers the state published at t_k with a command stamped t_k, then the
+session steps the period. So a lockstep run with a controller that answers like the
+offline one gives the offline numbers bit for bit.
 
 - ``mode: lockstep``: a period is stepped only once a valid command stamped t_k (and, with
   ``use_wind_topic``, a wind velocity and an angular rate stamped t_k) has arrived; after
@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import importlib
 import json
-import math
 import time
 from collections import deque
 from collections.abc import Mapping
@@ -50,13 +49,9 @@ from rclpy.node import Node
 
 from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.messages import MessageEncoder, Rows, topic_fields
-from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.errors import TerminalSimError
-from terminal_sim_ros.core.integrator import step
-from terminal_sim_ros.core.metrics import summarize
-from terminal_sim_ros.core.model import derivatives
+from terminal_sim_ros.interface.commands import REASONS, filter_command
 from terminal_sim_ros.nodes import conversions as C
-from terminal_sim_ros.interface.commands import REASONS, CommandLimits, filter_command
 from terminal_sim_ros.nodes.common import (
     Diagnostics,
     EXIT_FAILED,
@@ -71,8 +66,8 @@ from terminal_sim_ros.nodes.common import (
     quiet_sub,
     run_node,
 )
-from terminal_sim_ros.scenario import Scenario, load_scenario
-from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind, wind_step
+from terminal_sim_ros.scenario import load_scenario
+from terminal_sim_ros.session import Session
 
 Arr = npt.NDArray[np.float64]
 
@@ -158,220 +153,6 @@ class DynamicsConfig:
         return self.mode == 'lockstep'
 
 
-# --- the closed loop, one control period at a time (no ROS here) --------------------------
-class ClosedLoop:
-    """:func:`terminal_sim_ros.runner.run_loop` cut at the control-period boundaries.
-
-    The same compiled calls in the same order on the same arrays: at a period start
-    :meth:`begin_period` (called by the constructor, :meth:`reset` and :meth:`advance`)
-    evaluates the scenario's wind at the airplane (in-process wind; with the wind from
-    outside only at t = 0, for the initial outputs the pilot reads) and, at t = 0, the
-    outputs of the initial state in that wind. :meth:`rows` is then what the node publishes
-    at t_k; the caller sets the commands (and the outside wind) and calls :meth:`advance`,
-    which takes the period's integration steps with ``out_at_end=False`` (the outputs the
-    next pilot call sees are those of the last step's start, as in ``run_loop``) and records
-    one history row per step. The run ends after ``duration_s`` or ``stop_hold_s`` after the
-    first stop event; :meth:`summary` is then :func:`terminal_sim_ros.runner.run_scenario`'s.
-
-    Args:
-        scn: the scenario.
-        duration_s: simulated duration; ``None``: the scenario's.
-        wind_in_process: evaluate the wind every period here (else :meth:`set_wind`).
-    """
-
-    def __init__(self, scn: Scenario, duration_s: float | None = None, *,
-                 wind_in_process: bool = True) -> None:
-        from terminal_sim_ros.runner import make_simulation
-        self.scenario = scn
-        self.sim, self.trim = make_simulation(scn)
-        self.dt_s = self.sim.dt_s
-        self.substeps = scn.run.substeps(self.dt_s)
-        self.period_s = self.dt_s * self.substeps
-        duration = duration_s if duration_s is not None else scn.run.duration_s
-        self.n_steps = int(math.ceil(duration / self.dt_s - 1e-9))
-        self.stop_hold_s = scn.run.stop_hold_s
-        self.wind_in_process = wind_in_process
-        self.wparams = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
-        self.limits = CommandLimits.from_params(self.sim.p)
-        self.initial_command = self.sim.cmd.copy()
-        nx = len(self.sim.x)
-        ny = len(self.sim.y)
-        self._o_act = 1 + nx
-        self._o_y = self._o_act + L.N_ACT
-        self._o_env = self._o_y + ny
-        self._o_cmd = self._o_env + L.N_ENV
-        self.hist = np.zeros((self.n_steps + 1, self.sim.history_width() + L.N_ACT))
-        self.yk = np.zeros_like(self.sim.y)     # outputs at the period start (published)
-        self.reset()
-
-    # state ------------------------------------------------------------------------------
-    def reset(self) -> None:
-        """Back to the initial condition: time 0, initial commands, history cleared."""
-        self.sim.reset()
-        self.wstate = init_wind_state(self.scenario.wind)
-        self.wout = np.zeros(OUT_SIZE)
-        self.k = 0                         # integration steps taken
-        self.stop_time_s = -1.0
-        self.finished = False
-        self.failure = ''
-        self.modes: list[tuple[float, str]] = []
-        self.hist[:] = 0.0
-        self.begin_period()
-
-    @property
-    def time_s(self) -> float:
-        """Simulation time of the current state (``t0 + k dt`` as ``run_loop`` counts)."""
-        return 0.0 + self.k * self.dt_s
-
-    @property
-    def stamp_ns(self) -> int:
-        """The current time as a message stamp (ns)."""
-        return int(C.stamp_ns(self.time_s))
-
-    @property
-    def command(self) -> Arr:
-        """The held commands (read-only view)."""
-        v = self.sim.cmd.view()
-        v.flags.writeable = False
-        return v
-
-    def set_command(self, cmd: npt.ArrayLike) -> None:
-        """Hold ``cmd`` (validated by the caller) from now on."""
-        self.sim.cmd[:] = np.asarray(cmd, dtype=np.float64)
-
-    def set_wind(self, wind_rwy_mps: npt.ArrayLike | None = None,
-                 gust_rate_radps: npt.ArrayLike | None = None) -> None:
-        """Hold an outside wind (runway frame ``rwy``; ``None`` keeps that part)."""
-        if wind_rwy_mps is not None:
-            self.sim.env[L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3] = wind_rwy_mps
-        if gust_rate_radps is not None:
-            self.sim.env[L.E_GUST_RATE_RADPS:L.E_GUST_RATE_RADPS + 3] = gust_rate_radps
-
-    def rows(self) -> Rows:
-        """The current row (time, state, actuators, outputs ``yk`` at this state, wind,
-        commands) to publish."""
-        self.sim.time_s = self.time_s
-        return Rows.from_simulation(self.sim, self.yk)
-
-    # stepping -----------------------------------------------------------------------------
-    def begin_period(self) -> None:
-        """What ``run_loop`` does at a period start before the pilot (see the class doc):
-        the outputs ``yk`` at the current state in the wind in force (the wind first at
-        t = 0), then the wind at the airplane (in-process wind).
-        """
-        sim = self.sim
-        nx = len(sim.x)
-        if self.k == 0:
-            wind_step(self.wparams, self.wstate, self.time_s, sim.x, -sim.x[2],
-                      sim.y[L.Y_AIRSPEED_MPS], 0.0, self.wout)
-            for i in range(L.N_ENV):
-                sim.env[i] = self.wout[i]
-            derivatives(sim.x, sim.act, sim.env, sim.p, sim.aero_arrays, sim.work[0:nx],
-                        self.yk, True)
-            return
-        derivatives(sim.x, sim.act, sim.env, sim.p, sim.aero_arrays, sim.work[0:nx],
-                    self.yk, True)
-        if self.wind_in_process:
-            wind_step(self.wparams, self.wstate, self.time_s, sim.x, -sim.x[2],
-                      self.yk[L.Y_AIRSPEED_MPS], self.period_s, self.wout)
-            for i in range(L.N_ENV):
-                sim.env[i] = self.wout[i]
-
-    def advance(self) -> int:
-        """Take the period's steps with the held commands and wind; return the steps taken.
-
-        Ends the run (``finished``) at the duration or ``stop_hold_s`` after the stop; on a
-        NaN state sets ``failure`` and ``finished``. Otherwise the next period is begun.
-        """
-        if self.finished:
-            return 0
-        sim, hist = self.sim, self.hist
-        nx = len(sim.x)
-        o_act, o_y, o_env, o_cmd = self._o_act, self._o_y, self._o_env, self._o_cmd
-        n_y = len(sim.y)
-        taken = 0
-        for _ in range(min(self.substeps, self.n_steps - self.k)):
-            k = self.k
-            t = self.time_s
-            hist[k, 0] = t
-            hist[k, 1:1 + nx] = sim.x
-            before = sim.n_events
-            n = step(sim.x, sim.act, sim.cmd, sim.env, sim.p, sim.aero_arrays, t, self.dt_s,
-                     sim.y, sim.events, sim.n_events, sim.peaks, sim.work, sim.ywork, False)
-            if n < 0:
-                self.failure = f'the state became NaN at t = {t:.3f} s (step {k})'
-                self.finished = True
-                return taken
-            hist[k, o_act:o_act + L.N_ACT] = sim.act
-            hist[k, o_y:o_y + n_y] = sim.y
-            hist[k, o_env:o_env + L.N_ENV] = sim.env
-            hist[k, o_cmd:o_cmd + L.N_ACT] = sim.cmd
-            sim.n_events = n
-            self.k += 1
-            taken += 1
-            for e in range(before, n):
-                if sim.events[e, 1] == L.EV_STOP and self.stop_time_s < 0.0:
-                    self.stop_time_s = float(sim.events[e, 0])
-            if (self.stop_hold_s >= 0.0 and self.stop_time_s >= 0.0
-                    and self.time_s >= self.stop_time_s + self.stop_hold_s):
-                break
-        done_by_stop = (self.stop_hold_s >= 0.0 and self.stop_time_s >= 0.0
-                        and self.time_s >= self.stop_time_s + self.stop_hold_s)
-        if done_by_stop or self.k >= self.n_steps:
-            self._finish()
-        else:
-            self.begin_period()
-        return taken
-
-    def _finish(self) -> None:
-        sim = self.sim
-        nx = len(sim.x)
-        derivatives(sim.x, sim.act, sim.env, sim.p, sim.aero_arrays, sim.work[0:nx], sim.y,
-                    True)
-        row = self.hist[self.k]
-        row[0] = self.time_s
-        row[1:1 + nx] = sim.x
-        row[self._o_act:self._o_act + L.N_ACT] = sim.act
-        row[self._o_y:self._o_y + len(sim.y)] = sim.y
-        row[self._o_env:self._o_env + L.N_ENV] = sim.env
-        row[self._o_cmd:self._o_cmd + L.N_ACT] = sim.cmd
-        self.finished = True
-
-    @property
-    def final_row_published(self) -> bool:
-        """Whether the end state falls on a period start (an offline bag then holds it)."""
-        return self.finished and not self.failure and self.k % self.substeps == 0
-
-    def record_mode(self, mode: str) -> None:
-        """A pilot mode change seen at the current period start."""
-        if not self.modes or self.modes[-1][1] != mode:
-            self.modes.append((self.time_s, mode))
-
-    def summary(self, wall_s: float) -> dict[str, Any]:
-        """The run summary exactly as ``run_scenario`` builds it (``pilot_modes`` from the
-        mode changes recorded, when a pilot reported any)."""
-        taken = self.k
-        h = self.sim.history_from(self.hist[:taken + 1, :-L.N_ACT], 0, wall_s, taken)
-        h.extra['cmd'] = self.hist[:taken + 1, -L.N_ACT:].copy()
-        out = summarize(h, self.dt_s)
-        if self.modes:
-            out['pilot_modes'] = [{'time_s': t, 'mode': m} for t, m in self.modes]
-        out['control_period_s'] = self.dt_s * self.substeps
-        return out
-
-    def warm_up(self) -> None:
-        """Compile (or load from numba's cache) the calls of a period, on copies."""
-        sim = self.sim
-        c = np.copy
-        nx = len(sim.x)
-        wind_step(self.wparams, c(self.wstate), 0.0, c(sim.x), 1.0, 30.0, 0.0, c(self.wout))
-        derivatives(c(sim.x), c(sim.act), c(sim.env), sim.p, sim.aero_arrays, np.zeros(nx),
-                    c(sim.y), True)
-        step(c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p, sim.aero_arrays, 0.0,
-             self.dt_s, c(sim.y), c(sim.events), 0, c(sim.peaks), c(sim.work), c(sim.ywork),
-             False)
-
-
 def flatten_summary(summary: Mapping[str, Any]) -> dict[str, str]:
     """The summary as diagnostics key/value strings: nested keys joined by ``.``, lists of
     names joined by ``,`` (``touchdown.order`` = ``left,right,nose``), other lists indexed
@@ -417,7 +198,8 @@ def _stamp_ns(stamp: Any) -> int:
 
 # --- the node -----------------------------------------------------------------------------
 class DynamicsNode(Node, ManagedNode):
-    """The rclpy adapter over :class:`ClosedLoop` (see the module docstring)."""
+    """The rclpy adapter over a :class:`~terminal_sim_ros.session.Session` (see the module
+    docstring)."""
 
     def __init__(self) -> None:
         super().__init__(NODE_NAME)
@@ -430,18 +212,18 @@ class DynamicsNode(Node, ManagedNode):
         self.cfg = cfg
         # statuses are stamped in simulation time, like every other message of the graph
         self.diag = Diagnostics(self, period_s=0.0, stamp_ns=lambda: (
-            self.loop.stamp_ns if getattr(self, 'loop', None) is not None else 0))
+            self._now_ns() if getattr(self, 'loop', None) is not None else 0))
         self.diag.set(Diagnostics.OK, 'loading scenario')
         try:
             scn = load_scenario(cfg.scenario)
-            self.loop = ClosedLoop(scn, cfg.duration_s if cfg.duration_s > 0 else None,
-                                   wind_in_process=not cfg.use_wind_topic)
+            self.loop = Session(scn, duration_s=cfg.duration_s if cfg.duration_s > 0 else None,
+                                wind_in_process=not cfg.use_wind_topic)
         except (TerminalSimError, OSError, ValueError) as err:
             raise NodeConfigError(f'parameter scenario: {err}') from None
         loop = self.loop
         self.diag.set(Diagnostics.OK, 'warming up')
         self.diag.publish()
-        loop.warm_up()                       # before discovery and before the clock starts
+        loop.warm_up_periods()               # before discovery and before the clock starts
         sim = loop.sim
         specs = tuple(s for s in T.contract(sim.leg_names, sim.point_names)
                       if s.publisher == 'dynamics')
@@ -453,6 +235,11 @@ class DynamicsNode(Node, ManagedNode):
                      for s in specs}
         from sensor_msgs.msg import JointState
         from std_msgs.msg import String
+        # the mode before the command: a controller publishes a period's mode change first,
+        # and the executor takes ready subscriptions in the order they were created, so a
+        # mode that arrives with its command is recorded at that command's period
+        self.create_subscription(String, T.MODE, self._on_mode, qos_profile(T.LATCHED_QOS),
+                                 event_callbacks=quiet_sub())
         self.sub_command = self.create_subscription(
             JointState, T.COMMAND, self._on_command, qos_profile(T.SENSOR_QOS))
         self.sub_wind = self.sub_rate = None
@@ -464,8 +251,6 @@ class DynamicsNode(Node, ManagedNode):
             self.sub_rate = self.create_subscription(
                 Vector3Stamped, T.WIND_RATE, self._on_wind_rate, qos_profile(T.SENSOR_QOS),
                 event_callbacks=quiet_sub())
-        self.create_subscription(String, T.MODE, self._on_mode, qos_profile(T.LATCHED_QOS),
-                                 event_callbacks=quiet_sub())
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
 
@@ -563,7 +348,7 @@ class DynamicsNode(Node, ManagedNode):
                            f's (wall)')
 
     def _lockstep_missing(self) -> list[str]:
-        t_ns = self.loop.stamp_ns
+        t_ns = self._now_ns()
         missing = [] if self._answered else [f'valid command on {T.COMMAND}']
         if self.cfg.use_wind_topic:
             if self._wind_at != t_ns:
@@ -571,6 +356,10 @@ class DynamicsNode(Node, ManagedNode):
             if self._rate_at != t_ns:
                 missing.append(f'gust rates on {T.WIND_RATE}')
         return missing
+
+    def _now_ns(self) -> int:
+        """The current simulation time as a message stamp (ns)."""
+        return int(C.stamp_ns(self.loop.time_s))
 
     def _start(self) -> None:
         self.started = True
@@ -603,7 +392,7 @@ class DynamicsNode(Node, ManagedNode):
     def _on_command(self, msg: Any) -> None:
         loop = self.loop
         r = filter_command(list(msg.name), list(msg.position),
-                           stamp_ns=_stamp_ns(msg.header.stamp), now_ns=loop.stamp_ns,
+                           stamp_ns=_stamp_ns(msg.header.stamp), now_ns=self._now_ns(),
                            held=loop.command, limits=loop.limits,
                            stale_s=self.cfg.command_stale_s)
         for reason, n in r.counts.items():
@@ -618,7 +407,7 @@ class DynamicsNode(Node, ManagedNode):
         self.diag.count('commands_accepted')
         loop.set_command(r.command)
         self._last_command_sim_s = loop.time_s
-        if _stamp_ns(msg.header.stamp) == loop.stamp_ns:
+        if _stamp_ns(msg.header.stamp) == self._now_ns():
             self._answered = True
             if self.cfg.lockstep:
                 self._try_advance()
@@ -626,7 +415,7 @@ class DynamicsNode(Node, ManagedNode):
     def _wind_vector(self, msg: Any) -> Arr | None:
         v = np.array([msg.vector.x, msg.vector.y, msg.vector.z])
         stamp = _stamp_ns(msg.header.stamp)
-        if not np.all(np.isfinite(v)) or stamp > self.loop.stamp_ns + 1:
+        if not np.all(np.isfinite(v)) or stamp > self._now_ns() + 1:
             self.diag.count('wind_rejected')
             return None
         self.diag.count('wind_accepted')
@@ -702,7 +491,7 @@ class DynamicsNode(Node, ManagedNode):
     def _publish_state(self) -> None:
         """The row of the current period start on every state topic, ``/clock`` first."""
         loop = self.loop
-        rows = loop.rows()
+        rows = Rows.from_simulation(loop.sim, loop.yk)
         fields = topic_fields(rows, loop.sim.p, loop.sim.leg_names, loop.sim.point_names)
         for s in self.specs:
             self.pubs[s.name].publish(self.encoder.encode(s.name, 1, fields[s.name])[0])
@@ -711,7 +500,7 @@ class DynamicsNode(Node, ManagedNode):
     def _finish(self) -> None:
         loop = self.loop
         wall = time.monotonic() - self._t_run_start
-        summary = loop.summary(wall)
+        summary = loop.summary(wall).to_dict()
         self._update_counters(time.monotonic())
         graph: dict[str, object] = {
             'mode': self.cfg.mode, 'wall_s': wall, 'sim_time_s': loop.time_s,

@@ -17,6 +17,7 @@ from typing import Any
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.scenario import FlightStart, Scenario, load_scenario
 from terminal_sim_ros.study.spec import SweepSpec
+from terminal_sim_ros.session.summary import RunSummary
 from terminal_sim_ros.wind.config import ShearProfile, SteadyWind, WindConfig
 
 INPUT_COLUMNS = ('case_id', 'approach_speed_mps', 'crosswind_mps')
@@ -73,20 +74,19 @@ def case_scenario(base: Scenario, case: Case) -> Scenario:
                    pilot=pilot)
 
 
-def summary_row(case: Case, summary: dict[str, Any], *, inputs: Row | None = None) -> Row:
+def summary_row(case: Case, summary: RunSummary, *, inputs: Row | None = None) -> Row:
     """The result row of a finished run (``inputs``: its input columns, default the grid's)."""
-    td = summary['touchdown']
+    td = summary.touchdown
     row = dict(inputs) if inputs is not None else _inputs(case)
     row.update(
         status='ok', error='',
-        min_wingtip_clearance_m=float(min(summary['clearance_min_m'][p] for p in TIPS)),
-        max_lateral_gear_load_n=float(max(g['max_lateral_n']
-                                          for g in summary['gear'].values())),
-        touchdown_sink_mps=_number(td['sink_rate_mps'] if td is not None else None),
-        stopped=bool(summary['stopped']),
-        strikes=';'.join(str(s['point']) for s in summary['strikes']),
-        max_lateral_deviation_m=_number(summary['max_lateral_deviation_m']),
-        rollout_distance_m=_number(summary['rollout_distance_m']),
+        min_wingtip_clearance_m=float(min(summary.clearance_min_m[p] for p in TIPS)),
+        max_lateral_gear_load_n=float(max(g.max_lateral_n for g in summary.gear.values())),
+        touchdown_sink_mps=_number(td.sink_rate_mps if td is not None else None),
+        stopped=summary.stopped,
+        strikes=';'.join(s.point for s in summary.strikes),
+        max_lateral_deviation_m=_number(summary.max_lateral_deviation_m),
+        rollout_distance_m=_number(summary.rollout_distance_m),
     )
     return row
 

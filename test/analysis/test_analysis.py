@@ -80,20 +80,20 @@ def test_bag_analysis_equals_offline_analysis_field_by_field(
 
 def test_touchdown_order_matches_the_core_summary(run: RunResult,
                                                    both: tuple[Analysis, Analysis]) -> None:
-    core = run.summary['touchdown']
+    core = run.summary.to_dict()['touchdown']
     for a in both:
         assert a.touchdown is not None
         assert list(a.touchdown.order) == core['order'] == ['left', 'right', 'nose']
         # the first loaded sample (one a control period) is the first at or after the event
         assert 0.0 <= a.touchdown.time_s - core['time_s'] < run.control_period_s + 1e-9
-        assert len(a.bounces) == run.summary['bounces']
+        assert len(a.bounces) == run.summary.to_dict()['bounces']
 
 
 def test_main_leg_peaks_match_the_core_within_sampling(run: RunResult,
                                                         both: tuple[Analysis, Analysis]) -> None:
     offline, _ = both
     for leg in ('left', 'right'):
-        core, ours = run.summary['gear'][leg], offline.gear[leg]
+        core, ours = run.summary.to_dict()['gear'][leg], offline.gear[leg]
         assert ours.max_vertical_n <= core['max_vertical_n'] * (1 + 1e-12)
         assert ours.max_abs_longitudinal_n <= core['max_longitudinal_n'] * (1 + 1e-12)
         assert ours.max_abs_lateral_n <= core['max_lateral_n'] * (1 + 1e-12)

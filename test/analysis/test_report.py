@@ -103,7 +103,7 @@ def test_every_figure_is_written_and_is_a_nonempty_png(report: Report) -> None:
 
 def test_numbers_agree_with_run_scenario(numbers: dict[tuple[str, str, str], str]) -> None:
     for name in ('calm_no_flare', 'calm_no_flare_no_ground_effect', 'crosswind_8mps'):
-        s = run_scenario(load_scenario(name)).summary
+        s = run_scenario(load_scenario(name)).summary.to_dict()
         fig = 'crosswind' if name.startswith('crosswind') else 'ground_effect'
         td = s['touchdown']
         for q, v in (('touchdown_time', td['time_s']), ('touchdown_x', td['x_m']),

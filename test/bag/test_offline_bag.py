@@ -181,12 +181,13 @@ def test_pilot_modes_and_recorded_commands(tmp_path: Path) -> None:
     from terminal_sim_ros.bag.offline import write_run_bag
     from terminal_sim_ros.runner import run_scenario
     from terminal_sim_ros.scenario import load_scenario
+    from terminal_sim_ros.session.summary import ModeChange
     run = run_scenario(load_scenario('calm_no_flare'), duration_s=1.0)
     h = run.history
     flown = replace(run, scenario=replace(run.scenario, controls_mode='autoland'),
-                    summary=dict(run.summary, pilot_modes=[
-                        {'time_s': 0.0, 'mode': 'approach'}, {'time_s': 0.5, 'mode': 'flare'},
-                        {'time_s': 0.5025, 'mode': 'touchdown'}]))
+                    summary=replace(run.summary, pilot_modes=(
+                        ModeChange(0.0, 'approach'), ModeChange(0.5, 'flare'),
+                        ModeChange(0.5025, 'touchdown'))))
     # the runner records the commands in force at every row
     recorded = h.extra['cmd']
     assert recorded.shape == (len(h.time_s), 8)

@@ -244,7 +244,7 @@ def test_parked_in_a_crosswind_stays_put(parked: Scenario) -> None:
         assert late < 1e-6
         assert late <= early + 1e-12
     assert all(h.leg(name, L.YL_CONTACT).min() == 1.0 for name in h.leg_names)
-    assert not res.summary['strikes'] and res.summary['touchdown'] is None
+    assert not res.summary.to_dict()['strikes'] and res.summary.to_dict()['touchdown'] is None
 
 
 def test_brakes_hold_power_that_a_free_airplane_cannot_resist(parked: Scenario) -> None:

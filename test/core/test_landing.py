@@ -55,7 +55,7 @@ def _first_contact_time(res: RunResult) -> tuple[float, list[str]]:
 def test_both_runs_touch_down(runs: dict, name: str) -> None:
     """A touchdown event, consistent with the recorded tire contact (within a step)."""
     res = runs[(name, 0.005)]
-    td = res.summary['touchdown']
+    td = res.summary.to_dict()['touchdown']
     assert td is not None
     t_contact, order = _first_contact_time(res)
     # outputs are sampled at step starts, the event is located inside the step
@@ -63,7 +63,7 @@ def test_both_runs_touch_down(runs: dict, name: str) -> None:
     assert set(order) >= set(MAINS)
     assert td['order'][0] == order[0]
     assert td['sink_rate_mps'] > 0.0
-    assert max(res.summary['gear'][m]['max_vertical_n'] for m in MAINS) > 1000.0
+    assert max(res.summary.to_dict()['gear'][m]['max_vertical_n'] for m in MAINS) > 1000.0
 
 
 @pytest.mark.parametrize('name', PAIR)
@@ -72,18 +72,18 @@ def test_peak_main_gear_load_does_not_depend_on_the_step(runs: dict, name: str) 
 
     Measured: +0.07 % (ground effect) and +0.01 % (no ground effect).
     """
-    peak = {dt: max(runs[(name, dt)].summary['gear'][m]['max_vertical_n'] for m in MAINS)
+    peak = {dt: max(runs[(name, dt)].summary.to_dict()['gear'][m]['max_vertical_n'] for m in MAINS)
             for dt in (0.005, 0.0025)}
     assert peak[0.0025] == pytest.approx(peak[0.005], rel=0.02)
-    t5 = runs[(name, 0.005)].summary['touchdown']['time_s']
-    t25 = runs[(name, 0.0025)].summary['touchdown']['time_s']
+    t5 = runs[(name, 0.005)].summary.to_dict()['touchdown']['time_s']
+    t25 = runs[(name, 0.0025)].summary.to_dict()['touchdown']['time_s']
     assert t25 == pytest.approx(t5, abs=0.005)
 
 
 def test_ground_effect_lowers_the_pitch_at_touchdown(runs: dict) -> None:
     """Pitch at touchdown is lower with ground effect (measured -5.9 deg vs +3.1 deg)."""
-    with_ge = runs[(PAIR[0], 0.005)].summary['touchdown']
-    without = runs[(PAIR[1], 0.005)].summary['touchdown']
+    with_ge = runs[(PAIR[0], 0.005)].summary.to_dict()['touchdown']
+    without = runs[(PAIR[1], 0.005)].summary.to_dict()['touchdown']
     assert with_ge['pitch_deg'] < without['pitch_deg'] - 1.0
     # without ground effect the trimmed approach meets the runway nose-up on the mains, at
     # about the trimmed -1 deg flight path; the pitch is the trim attitude
@@ -95,7 +95,7 @@ def test_database_moment_is_nose_down_at_the_touchdown_height(runs: dict) -> Non
     """Cm at the touchdown alpha, flap, elevator and h/b is below its free-air value."""
     res = runs[(PAIR[0], 0.005)]
     h = res.history
-    t_td = res.summary['touchdown']['time_s']
+    t_td = res.summary.to_dict()['touchdown']['time_s']
     alpha = float(np.interp(t_td, h.time_s, h.y[:, L.Y_ALPHA_RAD]))
     hb = float(np.interp(t_td, h.time_s, h.y[:, L.Y_HB]))
     flap = float(np.interp(t_td, h.time_s, h.act[:, L.A_FLAP_RAD]))
@@ -116,8 +116,8 @@ def test_same_run_twice_is_bit_identical(runs: dict, name: str) -> None:
     for field in ('time_s', 'x', 'act', 'y', 'env', 'peaks'):
         assert np.array_equal(getattr(a.history, field), getattr(b.history, field)), field
     assert a.history.events == b.history.events
-    sa = {k: v for k, v in a.summary.items() if k != 'wall_s'}
-    sb = {k: v for k, v in b.summary.items() if k != 'wall_s'}
+    sa = {k: v for k, v in a.summary.to_dict().items() if k != 'wall_s'}
+    sb = {k: v for k, v in b.summary.to_dict().items() if k != 'wall_s'}
     assert sa == sb
 
 
@@ -150,7 +150,7 @@ def test_cli_sim_json_has_every_summary_field(runs: dict,
     assert s['steps'] == 12000 and s['sim_time_s'] == pytest.approx(60.0)
     assert s['wall_s'] > 0.0
     # the same numbers as the library call (the JSON is the summary)
-    ref = runs[('calm_no_flare', 0.005)].summary
+    ref = runs[('calm_no_flare', 0.005)].summary.to_dict()
     assert s['touchdown']['time_s'] == ref['touchdown']['time_s']
     assert s['gear'] == ref['gear']
     # the structure-point clearances are heights above the runway over the run: the lowest
@@ -223,7 +223,8 @@ def test_crosswind_rollout_loads_at_200_hz_are_those_of_1000_hz() -> None:
     from terminal_sim_ros.runner import run_summary
     from terminal_sim_ros.scenario import load_scenario
     scn = load_scenario('crosswind_8mps')
-    coarse, fine = run_summary(scn), run_summary(scn, dt_s=0.001)
+    coarse = run_summary(scn).to_dict()
+    fine = run_summary(scn, dt_s=0.001).to_dict()
     for leg, peaks in fine['gear'].items():
         for key in ('max_vertical_n', 'max_lateral_n', 'max_longitudinal_n'):
             assert coarse['gear'][leg][key] == pytest.approx(peaks[key], rel=0.01), (leg, key)

@@ -7,12 +7,14 @@ import threading
 import numpy as np
 import pytest
 
-from terminal_sim_ros.runner import _history_rows, run_scenario, run_summary
+from terminal_sim_ros.runner import run_scenario, run_summary
 from terminal_sim_ros.scenario import load_scenario
+from terminal_sim_ros.session.session import _history_rows
+from terminal_sim_ros.session.summary import RunSummary
 
 
-def _without_wall(summary: dict[str, object]) -> dict[str, object]:
-    return {k: v for k, v in summary.items() if k != 'wall_s'}
+def _without_wall(summary: RunSummary) -> dict[str, object]:
+    return {k: v for k, v in summary.to_dict().items() if k != 'wall_s'}
 
 
 @pytest.mark.parametrize('name', ['crosswind_8mps', 'calm_no_flare', 'turbulent_landing'])

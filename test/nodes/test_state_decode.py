@@ -217,7 +217,7 @@ def test_pilot_on_decoded_inputs_gives_the_offline_commands() -> None:
             diffs.append(np.max(np.abs(cmd - cmd_rec[k])))
         changes = [(k, m) for k, m in enumerate(modes) if k == 0 or m != modes[k - 1]]
         recorded = [(round(e['time_s'] / dt_c), e['mode']) for e in
-                    result.summary['pilot_modes']]
+                    result.summary.to_dict()['pilot_modes']]
         from terminal_sim_ros.pilot.law import MODE_NAMES
         assert [(k, MODE_NAMES[m]) for k, m in changes] == recorded, label
         worst[label] = max(diffs)

@@ -66,5 +66,5 @@ def first_contacts(result: RunResult) -> dict[str, float]:
 
 def modes(result: RunResult) -> list[str]:
     """The pilot's mode sequence."""
-    return [m['mode'] for m in result.summary['pilot_modes']]
+    return [m['mode'] for m in result.summary.to_dict()['pilot_modes']]
 

@@ -23,7 +23,7 @@ def _stop_xy(result: RunResult) -> tuple[float, float]:
 
 def test_crosswind_8mps_upwind_main_then_other_main_then_nose() -> None:
     r = run('crosswind_8mps')
-    s = r.summary
+    s = r.summary.to_dict()
     td = s['touchdown']
     assert td['order'] == ['left', 'right', 'nose'], td
     t = first_contacts(r)
@@ -40,7 +40,7 @@ def test_crosswind_8mps_upwind_main_then_other_main_then_nose() -> None:
 
 
 def test_crosswind_8mps_holds_the_centerline_to_a_stop() -> None:
-    s = run('crosswind_8mps').summary
+    s = run('crosswind_8mps').summary.to_dict()
     assert s['stopped']
     ground_check(s['max_lateral_deviation_m'] <= 3.0,
                  f'max lateral deviation {s["max_lateral_deviation_m"]:.2f} m > 3 m')
@@ -48,7 +48,7 @@ def test_crosswind_8mps_holds_the_centerline_to_a_stop() -> None:
 
 def test_crab_decrabs_before_touchdown() -> None:
     r = run('crosswind_crab')
-    s = r.summary
+    s = r.summary.to_dict()
     seq = modes(r)
     assert seq[:4] == ['approach', 'flare', 'decrab', 'touchdown'], seq
     t_decrab = s['pilot_modes'][2]['time_s']
@@ -62,7 +62,7 @@ def test_crab_decrabs_before_touchdown() -> None:
 
 
 def test_turbulent_landing_ends_stopped_without_strike() -> None:
-    s = run('turbulent_landing').summary
+    s = run('turbulent_landing').summary.to_dict()
     assert s['touchdown'] is not None and s['touchdown']['order'][0] == 'left'
     assert s['touchdown']['sink_rate_mps'] < 1.5
     assert s['strikes'] == [] and s['stopped']
@@ -78,7 +78,7 @@ CROSSWINDS = (0.0, 5.0, 10.0, 15.0)
 def test_grid_ends_stopped_on_the_runway_without_strike(speed_mps: float,
                                                         crosswind_mps: float) -> None:
     r = run_landing(speed_mps, crosswind_mps)
-    s = r.summary
+    s = r.summary.to_dict()
     rw = scenario('crosswind_8mps').runway
     tips = min(s['clearance_min_m'][p] for p in TIPS)
     lateral = max(g['max_lateral_n'] for g in s['gear'].values())

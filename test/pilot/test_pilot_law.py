@@ -66,7 +66,7 @@ def test_runs_are_deterministic() -> None:
     b = run_scenario(scenario('crosswind_8mps'))
     np.testing.assert_array_equal(a.history.x, b.history.x)
     np.testing.assert_array_equal(a.history.act, b.history.act)
-    assert a.summary['pilot_modes'] == b.summary['pilot_modes']
+    assert a.summary.to_dict()['pilot_modes'] == b.summary.to_dict()['pilot_modes']
 
 
 def _with_pilot(scn, section: str, **changes: float):  # type: ignore[no-untyped-def]
@@ -96,7 +96,7 @@ def test_gust_additive_flies_a_faster_approach_in_turbulence() -> None:
     on, off = (run_scenario(_with_gust_additive('turbulent_landing', k)) for k in (1.0, 0.0))
 
     def before_flare(r):  # type: ignore[no-untyped-def]
-        t_flare = next(m['time_s'] for m in r.summary['pilot_modes'] if m['mode'] == 'flare')
+        t_flare = next(m['time_s'] for m in r.summary.to_dict()['pilot_modes'] if m['mode'] == 'flare')
         t = r.history.time_s
         sel = (t > t_flare - 8.0) & (t < t_flare)
         v = r.history.y[sel, L.Y_AIRSPEED_MPS]
@@ -123,13 +123,13 @@ def test_a_bounce_goes_back_to_the_flare() -> None:
     (over the 1,000 cases the rule takes the cases with a strike from 272 to 152)."""
     with_rule = run_scenario(_mc_case('s20240601_i0355'))
     without = run_scenario(_mc_case('s20240601_i0355', bounce_time_s=-1.0))
-    modes = [m['mode'] for m in with_rule.summary['pilot_modes']]
+    modes = [m['mode'] for m in with_rule.summary.to_dict()['pilot_modes']]
     first_td = modes.index('touchdown')
     assert 'flare' in modes[first_td:]
-    assert 'flare' not in [m['mode'] for m in without.summary['pilot_modes']][first_td:]
-    assert any('wingtip' in s['point'] for s in without.summary['strikes'])
-    assert with_rule.summary['strikes'] == []
-    assert with_rule.summary['stopped']
+    assert 'flare' not in [m['mode'] for m in without.summary.to_dict()['pilot_modes']][first_td:]
+    assert any('wingtip' in s['point'] for s in without.summary.to_dict()['strikes'])
+    assert with_rule.summary.to_dict()['strikes'] == []
+    assert with_rule.summary.to_dict()['stopped']
 
 
 def test_flaps_come_up_on_the_rollout_when_asked() -> None:
@@ -139,7 +139,7 @@ def test_flaps_come_up_on_the_rollout_when_asked() -> None:
     kept, retracted = run_scenario(scn), run_scenario(up)
     assert kept.history.act[-1, L.A_FLAP_RAD] > 0.5
     assert retracted.history.act[-1, L.A_FLAP_RAD] == 0.0
-    assert retracted.summary['rollout_distance_m'] < kept.summary['rollout_distance_m']
+    assert retracted.summary.to_dict()['rollout_distance_m'] < kept.summary.to_dict()['rollout_distance_m']
 
 
 def test_angle_of_attack_protection_keeps_a_gusty_approach_out_of_the_stall() -> None:
@@ -152,15 +152,15 @@ def test_angle_of_attack_protection_keeps_a_gusty_approach_out_of_the_stall() ->
     unprotected = _with_pilot(scn, 'gains', max_alpha_rad=np.radians(30.0))
 
     def stalled_s(r):  # type: ignore[no-untyped-def]
-        before = r.history.time_s < r.summary['touchdown']['time_s']
+        before = r.history.time_s < r.summary.to_dict()['touchdown']['time_s']
         return float(np.sum(np.degrees(r.history.y[before, L.Y_ALPHA_RAD]) > 15.0) * r.dt_s)
 
     on, off = run_scenario(scn), run_scenario(unprotected)
-    assert off.summary['touchdown']['sink_rate_mps'] > 7.0
-    assert off.summary['touchdown']['x_m'] < 0.0
-    assert on.summary['touchdown']['sink_rate_mps'] < 2.5
+    assert off.summary.to_dict()['touchdown']['sink_rate_mps'] > 7.0
+    assert off.summary.to_dict()['touchdown']['x_m'] < 0.0
+    assert on.summary.to_dict()['touchdown']['sink_rate_mps'] < 2.5
     assert stalled_s(on) < 0.6
-    assert on.summary['touchdown']['x_m'] > 0.0
+    assert on.summary.to_dict()['touchdown']['x_m'] > 0.0
     assert stalled_s(on) < 0.5 * stalled_s(off)
 
 
@@ -174,7 +174,7 @@ def test_flare_power_is_at_idle_three_time_constants_after_the_flare_starts() ->
     case = next(c for c in MC.expand(load_sweep('monte_carlo'))
                 if c['case_id'] == 's20240601_i0012')
     r = run_scenario(_mc_case('s20240601_i0012'))
-    s = r.summary
+    s = r.summary.to_dict()
     t_flare = next(m['time_s'] for m in s['pilot_modes'] if m['mode'] == 'flare')
     t = r.history.time_s
     late = (t > t_flare + 3.0 * case['flare_time_constant_s'] + 0.05) \
@@ -195,12 +195,12 @@ def test_the_rollout_eases_the_aft_elevator_before_the_nose_wheel_lifts_off() ->
     off = run_scenario(_with_pilot(scn, 'rollout', nose_lift_pitch_rad=np.radians(20.0)))
 
     def after_rollout(r):  # type: ignore[no-untyped-def]
-        modes = [m['mode'] for m in r.summary['pilot_modes']]
+        modes = [m['mode'] for m in r.summary.to_dict()['pilot_modes']]
         return modes[modes.index('rollout'):]
 
-    assert 'flare' in after_rollout(off) and off.summary['bounces'] >= 1
-    assert after_rollout(on) == ['rollout', 'stopped'] and on.summary['bounces'] == 0
-    t_roll = next(m['time_s'] for m in on.summary['pilot_modes'] if m['mode'] == 'rollout')
+    assert 'flare' in after_rollout(off) and off.summary.to_dict()['bounces'] >= 1
+    assert after_rollout(on) == ['rollout', 'stopped'] and on.summary.to_dict()['bounces'] == 0
+    t_roll = next(m['time_s'] for m in on.summary.to_dict()['pilot_modes'] if m['mode'] == 'rollout')
     pitch = np.degrees(on.history.x[on.history.time_s > t_roll, 7])
     assert pitch.max() < 3.0        # the nose-wheel skip after the derotation: 2.3 deg
 
@@ -211,7 +211,7 @@ def test_once_stopped_the_elevator_stays_and_the_brakes_come_on_at_their_rate() 
     tail; now the elevator stays where the rollout's pitch loop had it, the brakes rise at
     the brake rate, and nothing strikes."""
     r = run_scenario(_mc_case('s20240601_i0044'))
-    s = r.summary
+    s = r.summary.to_dict()
     t = r.history.time_s
     after = t >= s['stop_time_s'] + 0.05
     elev = r.history.act[after, L.A_ELEVATOR_RAD]

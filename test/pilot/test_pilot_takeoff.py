@@ -23,7 +23,7 @@ def test_takeoff_climbs_to_15_m_on_the_centerline(crosswind_mps: float) -> None:
     k = int(above[0])
     assert h.x[k, 0] < scenario('takeoff').runway.length_m
     assert modes(r) == ['takeoff_roll', 'rotation', 'liftoff', 'climb_out']
-    assert r.summary['strikes'] == []
+    assert r.summary.to_dict()['strikes'] == []
     dev = float(np.max(np.abs(h.x[:k + 1, 1])))
     print(f'crosswind {crosswind_mps} m/s: 15 m at t {h.time_s[k]:.1f} s, x {h.x[k, 0]:.0f} m,'
           f' max centerline deviation {dev:.2f} m')
@@ -39,6 +39,6 @@ def test_abort_stops_on_the_runway() -> None:
                   run=replace(base.run, duration_s=60.0, stop_hold_s=1.0))
     r = run_scenario(scn)
     assert modes(r) == ['takeoff_roll', 'abort', 'stopped']
-    assert r.summary['stopped'] and r.summary['strikes'] == []
+    assert r.summary.to_dict()['stopped'] and r.summary.to_dict()['strikes'] == []
     assert r.history.x[-1, 0] < base.runway.length_m
     assert abs(r.history.act[-1, 4]) < 1e-9          # idle

@@ -2,9 +2,7 @@
 
 What is checked, against design.md section 5 and the issue "ROS 2 node graph":
 
-- :class:`ClosedLoop` (no DDS): stepped period by period with the runner's pilot law and
-  in-process wind, or with a wind computed as the wind node must (from the published odometry
-  and airspeed), it gives :func:`run_scenario`'s summary and state history bit for bit.
+- (the session it drives, period by period, is tested without DDS in test/session);
 - lockstep with an external autopilot (a test-side rclpy node answering every
   ``/aircraft/odom`` with a JointState stamped with the odometry's stamp): the run equals the
   offline run with the same held commands (odometry bytes as the offline bag's, summary as
@@ -49,81 +47,6 @@ PERIOD_NS = 20_000_000
 NAMES = list(L.ACTUATOR_NAMES)
 
 
-# --- the closed loop without DDS -------------------------------------------------------------
-def _fly(loop: Any, scn: Any, wind_node: bool) -> None:
-    """Run ``loop`` to its end with the runner's pilot law; with ``wind_node`` the wind is
-    computed as the wind node does it, from the odometry and airspeed messages' fields."""
-    from terminal_sim_ros.nodes import conversions as C
-    from terminal_sim_ros.pilot.law import MODE_NAMES, pilot_step
-    from terminal_sim_ros.runner import pilot_arrays
-    from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind, wind_step
-    _, pp, ps = pilot_arrays(scn, loop.sim, loop.trim)
-    wp = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
-    ws = init_wind_state(scn.wind)
-    wo = np.zeros(OUT_SIZE)
-    mode = -1
-    first = True
-    while not loop.finished:
-        if wind_node:
-            # the two messages' fields as bag/messages.topic_fields fills them
-            rows = loop.rows()
-            pos = C.rwy_from_runway(C.runway_from_rwy(rows.x[0, L.X_P_RWY_M:L.X_P_RWY_M + 3]))
-            vx, vy, vz = (float(v) for v in C.flu_from_frd(
-                rows.y[0, L.Y_V_AIR_BODY_MPS:L.Y_V_AIR_BODY_MPS + 3]))
-            airspeed = math.sqrt((vx * vx + vz * vz) + vy * vy)    # the model's order
-            wind_step(wp, ws, loop.time_s, pos, -pos[2], airspeed,
-                      0.0 if first else loop.period_s, wo)
-            first = False
-            loop.set_wind(C.rwy_from_runway(C.runway_from_rwy(wo[0:3])),
-                          C.rwy_from_runway(C.runway_from_rwy(wo[3:6])))
-        cmd = loop.command.copy()
-        m = pilot_step(pp, ps, loop.time_s, loop.period_s, loop.sim.x, loop.yk,
-                       loop.sim.act, cmd)
-        if m != mode:
-            loop.record_mode(MODE_NAMES.get(m, '?'))
-            mode = m
-        loop.set_command(cmd)
-        loop.advance()
-
-
-@pytest.mark.parametrize('scenario, wind_node', [('crosswind_8mps', False),
-                                                 ('turbulent_landing', False),
-                                                 ('turbulent_landing', True)])
-def test_closed_loop_by_periods_equals_the_runner(scenario: str, wind_node: bool) -> None:
-    from terminal_sim_ros.nodes.dynamics_node import ClosedLoop
-    from terminal_sim_ros.runner import run_scenario
-    from terminal_sim_ros.scenario import load_scenario
-    scn = load_scenario(scenario)
-    ref = run_scenario(scn)
-    loop = ClosedLoop(scn, wind_in_process=not wind_node)
-    loop.warm_up()
-    _fly(loop, scn, wind_node)
-    assert not loop.failure
-    got = loop.summary(ref.summary['wall_s'])
-    assert got == ref.summary
-    n = loop.k + 1
-    np.testing.assert_array_equal(loop.hist[:n, 1:1 + len(loop.sim.x)], ref.history.x)
-    assert got['touchdown'] is not None and got['stopped']
-
-
-def test_closed_loop_reset_repeats_the_run() -> None:
-    from terminal_sim_ros.nodes.dynamics_node import ClosedLoop
-    from terminal_sim_ros.scenario import load_scenario
-    scn = load_scenario(SCENARIO)
-    loop = ClosedLoop(scn, 0.5)
-    first = [loop.rows().x.copy()]
-    while not loop.finished:
-        loop.advance()
-        first.append(loop.rows().x.copy())
-    loop.reset()
-    assert loop.time_s == 0.0 and loop.k == 0 and not loop.finished
-    second = [loop.rows().x.copy()]
-    while not loop.finished:
-        loop.advance()
-        second.append(loop.rows().x.copy())
-    np.testing.assert_array_equal(np.array(first), np.array(second))
-
-
 def test_params_file_lists_every_parameter_with_its_default() -> None:
     import yaml
 
@@ -143,7 +66,7 @@ def test_summary_flattens_to_diagnostic_strings() -> None:
     from terminal_sim_ros.nodes.dynamics_node import flatten_summary
     from terminal_sim_ros.runner import run_scenario
     from terminal_sim_ros.scenario import load_scenario
-    summary = run_scenario(load_scenario(SCENARIO)).summary
+    summary = run_scenario(load_scenario(SCENARIO)).summary.to_dict()
     flat = flatten_summary(summary)
     assert flat['touchdown.order'] == 'left,right,nose'
     assert flat['touchdown.time_s'] == repr(summary['touchdown']['time_s'])
@@ -153,17 +76,6 @@ def test_summary_flattens_to_diagnostic_strings() -> None:
     assert flat['pilot_modes.0.mode'] == 'approach'
     assert flat['bounces'] == '0'
     assert all(isinstance(v, str) for v in flat.values())
-
-
-def test_closed_loop_nan_state_fails_the_run() -> None:
-    from terminal_sim_ros.nodes.dynamics_node import ClosedLoop
-    from terminal_sim_ros.scenario import load_scenario
-    loop = ClosedLoop(load_scenario(SCENARIO), 1.0, wind_in_process=False)
-    loop.advance()
-    loop.set_wind((1e200, 0.0, 0.0))
-    assert loop.advance() == 0
-    assert loop.finished and 'NaN' in loop.failure and 't = 0.020 s' in loop.failure
-    assert not loop.final_row_published
 
 
 # --- DDS ---------------------------------------------------------------------------------------
@@ -376,7 +288,7 @@ def test_lockstep_equals_offline_and_bad_commands_change_nothing(
     # the offline run with the same held commands (no pilot: the controls are the trim's)
     scn = load_scenario(SCENARIO)
     ref = run_scenario(replace(scn, pilot=None), duration_s=duration_s)
-    expect = json.loads(json.dumps(ref.summary))
+    expect = json.loads(json.dumps(ref.summary.to_dict()))
     for name in summaries:
         s = dict(summaries[name])
         assert s.pop('wall_s') > 0

@@ -51,7 +51,7 @@ def live(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
 
 
 def test_lockstep_graph_reproduces_the_offline_run(live: dict[str, Any], offline: Any) -> None:
-    s, o = live['summary'], offline.summary
+    s, o = live['summary'], offline.summary.to_dict()
     period = offline.control_period_s
     assert s['touchdown']['order'] == o['touchdown']['order']
     assert abs(s['touchdown']['time_s'] - o['touchdown']['time_s']) <= period

@@ -230,7 +230,7 @@ def test_a_run_that_never_touches_down_is_an_ok_row_with_empty_metrics() -> None
     from terminal_sim_ros.scenario import load_scenario
     from terminal_sim_ros.study import grid
     summary = run_summary(load_scenario('crosswind_8mps'), duration_s=3.0)
-    assert summary['touchdown'] is None and summary['max_lateral_deviation_m'] is None
+    assert summary.touchdown is None and summary.max_lateral_deviation_m is None
     case = {'case_id': 'v33_xw8', 'approach_speed_mps': 33.0, 'crosswind_mps': 8.0}
     row = grid.summary_row(case, summary)
     assert row['status'] == 'ok' and not row['stopped']

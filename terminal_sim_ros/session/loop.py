@@ -1,0 +1,179 @@
+"""The closed loop of a session, compiled: one control period at a time.
+
+A control period (``substeps`` integration steps of ``dt``) is the unit of exchange between
+the airplane and whatever flies it, offline and in the node graph alike:
+
+1. :func:`period_start`: the outputs ``yk`` at the current state in the wind in force and
+   the wind at the airplane (at the start of the run the wind first, then ``yk``, so the
+   first outputs see the first wind);
+2. the controller sets the commands from the state and ``yk`` (the built-in pilot law
+   inside :func:`run_loop`, a Python controller or a ROS node outside it);
+3. :func:`take_steps`: the period's integration steps with the commands and the wind held,
+   a history row per step, the stop rule (the run ends ``hold_after_stop_s`` after the
+   first stop event);
+4. at the end, :func:`finish_row`: the outputs of the last state and the last row.
+
+:func:`run_loop` strings these together for a whole run inside one compiled call (offline
+runs and sweeps); :class:`terminal_sim_ros.session.Session` calls the same three functions
+period by period from Python (a Python controller, the dynamics node). Both therefore give
+the same numbers for the same commands.
+
+History rows are t, x, act, y, env, cmd at a step's start, or, with ``ycols`` not empty,
+only t, x and the outputs ``y[ycols]`` (a summary-only run,
+:func:`terminal_sim_ros.core.metrics.summary_outputs`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+from numba import njit
+
+from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core.aero import AeroArrays
+from terminal_sim_ros.core.integrator import step
+from terminal_sim_ros.core.model import derivatives
+from terminal_sim_ros.pilot.law import pilot_step
+from terminal_sim_ros.wind.step import wind_step
+
+Arr = npt.NDArray[np.float64]
+IArr = npt.NDArray[np.int64]
+
+# status of take_steps
+RUNNING = 0
+STOPPED = 1          # the hold after the stop event has elapsed
+DIVERGED = -1        # the state became NaN
+
+# the loop state carried from period to period (a float array)
+LS_STOP_TIME_S = 0   # time of the first stop event, -1 before it
+N_LOOP_STATE = 1
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def period_start(k: int, t: float, dt_ctrl: float, x: Arr, act: Arr, env: Arr, p: Arr,
+                 aero: AeroArrays, work: Arr, y: Arr, yk: Arr, wparams: Arr, wstate: Arr,
+                 wout: Arr, wind_in_process: bool) -> None:
+    """Step 1 of a period at step ``k`` (time ``t``): ``yk`` and, unless the wind comes
+    from outside, the wind in ``env``. At ``k == 0`` the wind model is evaluated in any
+    case, before ``yk``, from the airspeed of the initial outputs ``y``."""
+    nx = x.shape[0]
+    yes = bool(True)     # a bool, not a literal: one compiled model for every caller
+    if k == 0:
+        wind_step(wparams, wstate, t, x, -x[L.X_P_RWY_M + 2], y[L.Y_AIRSPEED_MPS], 0.0, wout)
+        for i in range(L.N_ENV):
+            env[i] = wout[i]
+        derivatives(x, act, env, p, aero, work[0:nx], yk, yes)
+        return
+    derivatives(x, act, env, p, aero, work[0:nx], yk, yes)
+    if wind_in_process:
+        wind_step(wparams, wstate, t, x, -x[L.X_P_RWY_M + 2], yk[L.Y_AIRSPEED_MPS], dt_ctrl,
+                  wout)
+        for i in range(L.N_ENV):
+            env[i] = wout[i]
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def record_outputs(hist: Arr, k: int, nx: int, act: Arr, y: Arr, env: Arr, cmd: Arr,
+                   ycols: IArr) -> None:
+    """Row ``k`` of ``hist`` after its time and state: act, y, env and cmd, or, with
+    ``ycols`` not empty, the outputs ``y[ycols]`` alone."""
+    o = 1 + nx
+    if ycols.shape[0] > 0:
+        for j in range(ycols.shape[0]):
+            hist[k, o + j] = y[ycols[j]]
+        return
+    ny = y.shape[0]
+    hist[k, o:o + L.N_ACT] = act
+    o += L.N_ACT
+    hist[k, o:o + ny] = y
+    o += ny
+    hist[k, o:o + L.N_ENV] = env
+    o += L.N_ENV
+    hist[k, o:o + L.N_ACT] = cmd
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def take_steps(k0: int, n: int, t0: float, dt: float, hold_after_stop_s: float, x: Arr,
+               act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, y: Arr, events: Arr,
+               n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, ycols: IArr,
+               ls: Arr) -> tuple[int, int, int]:
+    """Step 3 of a period: up to ``n`` steps from step ``k0`` (time ``t0 + k dt``).
+
+    Returns the steps taken so far, the count of events and the status: :data:`RUNNING`,
+    :data:`STOPPED` (``hold_after_stop_s`` after the first stop event; negative: never) or
+    :data:`DIVERGED` (then the first value is the step whose state became NaN and the
+    count is that before it).
+    """
+    nx = x.shape[0]
+    no = bool(False)
+    for k in range(k0, k0 + n):
+        t = t0 + k * dt if k > 0 else t0
+        hist[k, 0] = t
+        hist[k, 1:1 + nx] = x
+        before = n_events
+        n_events = step(x, act, cmd, env, p, aero, t, dt, y, events, n_events, peaks, work,
+                        ywork, no)
+        if n_events < 0:
+            return k, before, DIVERGED
+        record_outputs(hist, k, nx, act, y, env, cmd, ycols)
+        for e in range(before, n_events):
+            if events[e, 1] == L.EV_STOP and ls[LS_STOP_TIME_S] < 0.0:
+                ls[LS_STOP_TIME_S] = events[e, 0]
+        t = t0 + (k + 1) * dt
+        stop_time = ls[LS_STOP_TIME_S]
+        if hold_after_stop_s >= 0.0 and stop_time >= 0.0 and t >= stop_time + hold_after_stop_s:
+            return k + 1, n_events, STOPPED
+    return k0 + n, n_events, RUNNING
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def finish_row(k: int, t: float, x: Arr, act: Arr, env: Arr, cmd: Arr, p: Arr,
+               aero: AeroArrays, work: Arr, y: Arr, hist: Arr, ycols: IArr) -> None:
+    """Step 4: the outputs ``y`` of the last state and row ``k`` of ``hist``."""
+    nx = x.shape[0]
+    derivatives(x, act, env, p, aero, work[0:nx], y, bool(True))
+    hist[k, 0] = t
+    hist[k, 1:1 + nx] = x
+    record_outputs(hist, k, nx, act, y, env, cmd, ycols)
+
+
+@njit(cache=True, error_model='numpy')
+def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0: float,
+             dt: float, n_steps: int, hold_after_stop_s: float, y: Arr, events: Arr,
+             n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, wparams: Arr,
+             wstate: Arr, wout: Arr, pilot_on: bool, pparams: Arr, pstate: Arr,
+             mode_events: Arr, substeps: int, yk: Arr, ycols: IArr, ls: Arr
+             ) -> tuple[int, int, int]:
+    """A whole run: up to ``n_steps`` steps, period by period (see the module docstring),
+    with the pilot law setting the commands when ``pilot_on`` (else the commands hold).
+
+    Each change of the pilot's mode is a row (time, mode) of ``mode_events``. Returns the
+    steps taken (-1 - k on a NaN at step k), the count of events and the count of mode
+    changes; row ``taken`` of ``hist`` is the last state.
+    """
+    mode = -1
+    n_modes = 0
+    dt_ctrl = dt * substeps
+    k = 0
+    while k < n_steps:
+        t = t0 + k * dt if k > 0 else t0
+        period_start(k, t, dt_ctrl, x, act, env, p, aero, work, y, yk, wparams, wstate, wout,
+                     bool(True))
+        if pilot_on:
+            new_mode = pilot_step(pparams, pstate, t, dt_ctrl, x, yk, act, cmd)
+            if new_mode != mode and n_modes < mode_events.shape[0]:
+                mode_events[n_modes, 0] = t
+                mode_events[n_modes, 1] = new_mode
+                n_modes += 1
+            mode = new_mode
+        n = min(substeps, n_steps - k)
+        k, n_events, status = take_steps(k, n, t0, dt, hold_after_stop_s, x, act, cmd, env, p,
+                                         aero, y, events, n_events, peaks, work, ywork, hist,
+                                         ycols, ls)
+        if status == DIVERGED:
+            return -1 - k, n_events, n_modes
+        if status == STOPPED:
+            break
+    finish_row(k, t0 + k * dt if k > 0 else t0, x, act, env, cmd, p, aero, work, y, hist,
+               ycols)
+    return k, n_events, n_modes
