@@ -95,7 +95,12 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     if args.bag is not None:
         from terminal_sim_ros.bag.writer import check_output_path
         check_output_path(args.bag)
-    result = run_scenario(scn, dt_s=args.dt_s, duration_s=args.duration_s)
+    controller = None
+    if args.controller:
+        from terminal_sim_ros.session.controller import load_controller
+        controller = load_controller(args.controller)
+    result = run_scenario(scn, dt_s=args.dt_s, duration_s=args.duration_s,
+                          controller=controller)
     if args.csv is not None:
         _write_csv(Path(args.csv), result.history.columns())
     if args.bag is not None:
@@ -248,6 +253,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--bag', default=None, metavar='OUT',
                    help='write the run as a rosbag2 MCAP bag directory OUT (the topics a '
                    'live graph records, in simulation time); OUT must not exist')
+    p.add_argument('--controller', default='', metavar='MODULE:CLASS',
+                   help='fly this Python controller (MODULE:CLASS or FILE.py:CLASS, made with '
+                   'no arguments; docs/api.md) instead of the scenario\'s controls')
     p.set_defaults(func=_cmd_sim)
     p = sub.add_parser('trim', help='trim a steady flight condition',
                        description='Trim steady straight flight along the runway.')

@@ -50,6 +50,7 @@ class LaunchOptions:
     discovery_timeout_s: float = 30.0
     lockstep_timeout_s: float = 10.0
     external_autopilots: int = 0       # extra /aircraft/odom consumers to wait for
+    controller: str = ''               # MODULE:CLASS or FILE.py:CLASS: controller_node flies
     verbose: bool = False
     log_dir: Path | None = None
 
@@ -110,9 +111,13 @@ def graph_params(opts: LaunchOptions, summary_file: Path) -> list[tuple[str, dic
                                     'min_subscribers': 1 + int(recording),
                                     'discovery_timeout_s': opts.discovery_timeout_s}))
     if opts.autoland:
-        nodes.append(('autoland_node', {'scenario': opts.scenario, 'use_sim_time': True,
-                                        'min_subscribers': 1 + int(recording),
-                                        'discovery_timeout_s': opts.discovery_timeout_s}))
+        flier: dict[str, Any] = {'scenario': opts.scenario, 'use_sim_time': True,
+                                 'min_subscribers': 1 + int(recording),
+                                 'discovery_timeout_s': opts.discovery_timeout_s}
+        if opts.controller:
+            nodes.append(('controller_node', {**flier, 'controller': opts.controller}))
+        else:
+            nodes.append(('autoland_node', flier))
     nodes.append(('dynamics_node', {
         'scenario': opts.scenario, 'mode': 'lockstep' if opts.lockstep else 'paced',
         'real_time_factor': float(opts.rate), 'use_wind_topic': opts.wind,
@@ -323,6 +328,9 @@ def add_launch_subcommand(sub: Any, positive: Any) -> None:
                    help='record every topic into the bag directory BAG (must not exist)')
     p.add_argument('--no-autoland', action='store_true',
                    help='do not start the autoland node (an external autopilot flies)')
+    p.add_argument('--controller', default='', metavar='MODULE:CLASS',
+                   help='fly this Python controller (MODULE:CLASS or FILE.py:CLASS, made with '
+                   'no arguments) in a controller node instead of the autoland')
     p.add_argument('--external-autopilots', type=int, default=None, metavar='N',
                    help='consumers of /aircraft/odom besides ours to wait for (default: 1 '
                    'with --no-autoland, else 0)')
@@ -352,8 +360,17 @@ def _cmd_launch(args: Any) -> int:
         autoland=not args.no_autoland, lockstep=args.lockstep, rate=args.rate,
         duration_s=args.duration_s or 0.0, discovery_timeout_s=args.discovery_timeout_s,
         lockstep_timeout_s=args.lockstep_timeout_s, external_autopilots=max(0, ext),
-        verbose=args.verbose, log_dir=Path(args.log_dir) if args.log_dir else None)
+        verbose=args.verbose, log_dir=Path(args.log_dir) if args.log_dir else None,
+        controller=_absolute_controller(args.controller))
     return run_cli(opts, as_json=args.json)
+
+
+def _absolute_controller(spec: str) -> str:
+    """A ``FILE.py:CLASS`` spec with the file made absolute (the nodes may start elsewhere)."""
+    where, sep, name = spec.rpartition(':')
+    if sep and where.endswith('.py'):
+        return f'{Path(where).resolve()}:{name}'
+    return spec
 
 
 def main(argv: Sequence[str] | None = None) -> int:

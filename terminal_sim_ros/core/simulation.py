@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
@@ -25,6 +26,9 @@ from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions, pack_params, 
 from terminal_sim_ros.core.errors import NumericalError
 from terminal_sim_ros.core.integrator import N_PEAK_LEG, N_PEAK_POINT, step
 from terminal_sim_ros.core.model import derivatives
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 Arr = npt.NDArray[np.float64]
 Vec3 = tuple[float, float, float]
@@ -220,6 +224,12 @@ class History:
         for ax, k in (('x', 0), ('y', 1), ('z', 2)):
             cols[f'wind_{ax}_rwy_mps'] = self.env[:, k]
         return cols
+
+    def to_pandas(self) -> pd.DataFrame:
+        """The history as a table: one row per step, the columns of :meth:`columns` (those
+        of ``terminal-sim sim --csv``, at full precision)."""
+        import pandas as pd
+        return pd.DataFrame(self.columns(), copy=True)
 
     def point(self, name: str, field_index: int) -> Arr:
         """A per-structure-point output column (``YP_*`` constants)."""

@@ -391,7 +391,8 @@ def test_state_decode_imports_no_rclpy() -> None:
 
 
 @pytest.mark.parametrize('module, node', [('wind_node', 'wind_node'),
-                                          ('autoland_node', 'autoland_node')])
+                                          ('autoland_node', 'autoland_node'),
+                                          ('controller_node', 'controller_node')])
 def test_params_file_lists_every_parameter_with_its_default(module: str, node: str) -> None:
     """config/ros/<name>.yaml: every declared parameter, its default, a comment above it."""
     import importlib
