@@ -2,16 +2,15 @@
 
 ``F16_aero.dml`` and ``F16_prop.dml`` (NASA/TM-2015-218675, AIAA S-119-2011 DAVE-ML) carry
 ``<staticShot>`` check cases with a tolerance per output; as the NESC verification script does,
-each tolerance is read as an absolute bound, |y - y_ref| < tol. The reference files live outside
-the repository; set ``TERMINAL_SIM_NESC_DIR`` to point elsewhere than ``../shared/nesc`` (beside the checkout).
-The malformed-file and semantics tests use a small inline model and need no reference data.
+each tolerance is read as an absolute bound, |y - y_ref| < tol. The two files are in
+``test/data/nesc/`` (their source is named in its README). The malformed-file and semantics
+tests use a small inline model.
 """
 
 from __future__ import annotations
 
 import functools
 import math
-import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -25,8 +24,7 @@ from terminal_sim_ros.core.daveml import (
 )
 from terminal_sim_ros.core.errors import ConfigError
 
-NESC_DIR = Path(os.environ.get('TERMINAL_SIM_NESC_DIR',
-                               Path(__file__).resolve().parents[3] / 'shared' / 'nesc'))
+NESC_DIR = Path(__file__).resolve().parent.parent / 'data' / 'nesc'
 F16_DIR = NESC_DIR / 'All_models' / 'F16_package' / 'F16_S119_source'
 F16_FILES = {'aero': F16_DIR / 'F16_aero.dml', 'prop': F16_DIR / 'F16_prop.dml'}
 # shots, checked outputs (as CASES.md counts them) and shots with <internalValues>, per file
@@ -50,16 +48,9 @@ def _case(label: str, shot: str) -> CheckCase:
     return next(c for c in _model(label).check_cases() if c.name == shot)
 
 
-def _missing(label: str) -> pytest.MarkDecorator:
-    return pytest.mark.skip(reason=f'NESC reference file {F16_FILES[label]} not found')
-
-
 def _output_params() -> list[object]:
     params: list[object] = []
-    for label, path in F16_FILES.items():
-        if not path.is_file():
-            params.append(pytest.param(label, '', '', marks=_missing(label), id=label))
-            continue
+    for label in F16_FILES:
         for case in _model(label).check_cases():
             for sig in case.outputs:
                 params.append(pytest.param(label, case.name, sig.var_id,
@@ -70,18 +61,10 @@ def _output_params() -> list[object]:
 def _internal_value_params() -> list[object]:
     """The shots that list <internalValues> (all 16 aero shots, 3 of the 9 prop shots)."""
     params: list[object] = []
-    for label, path in F16_FILES.items():
-        if not path.is_file():
-            params.append(pytest.param(label, '', marks=_missing(label), id=label))
-            continue
+    for label in F16_FILES:
         params.extend(pytest.param(label, c.name, id=f'{label}:{c.name}')
                       for c in _model(label).check_cases() if c.internal_values)
     return params
-
-
-def _label_params() -> list[object]:
-    return [pytest.param(label, marks=[] if path.is_file() else [_missing(label)])
-            for label, path in F16_FILES.items()]
 
 
 # --------------------------------------------------------------------------------------------
@@ -109,7 +92,7 @@ def test_static_shot_internal_values_match(label: str, shot: str) -> None:
     assert not bad, f'{label} shot {shot!r}: (got, expected) {bad}'
 
 
-@pytest.mark.parametrize('label', _label_params())
+@pytest.mark.parametrize('label', list(F16_FILES))
 def test_check_data_is_complete(label: str) -> None:
     """All shots and outputs are found, every output has a tolerance, and all are outputs."""
     model = _model(label)
@@ -129,8 +112,6 @@ def test_check_data_is_complete(label: str) -> None:
 
 def test_aero_model_structure() -> None:
     """The aero model has the 18 gridded tables and the inputs of f16_aero.m."""
-    if not F16_FILES['aero'].is_file():
-        pytest.skip('NESC reference data not found')
     model = _model('aero')
     assert len(model.functions) == 18
     assert set(model.inputs) == {'vt', 'alpha', 'beta', 'p', 'q', 'r', 'el', 'ail', 'rdr'}
@@ -143,8 +124,6 @@ def test_aero_model_structure() -> None:
 
 def test_changed_table_value_fails_the_check(tmp_path: Path) -> None:
     """The check is sensitive: a changed CX table entry moves the Nominal shot's cx by 1e-3."""
-    if not F16_FILES['aero'].is_file():
-        pytest.skip('NESC reference data not found')
     text = F16_FILES['aero'].read_text()
     row = '-.022,-.020,-.021,-.004,.032,'    # CX at el = 0; the 4th entry is alpha = 5
     assert text.count(row) == 1

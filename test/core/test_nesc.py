@@ -17,9 +17,9 @@ converted to the initial, inertial NED frame, the air mass turns with the Earth,
 translation, which the flat-Earth core cannot hold that tight, is checked after removing the
 Coriolis term the core leaves out (the comment above the brick tests gives the physics).
 
-The vehicle and aero files are ``test/data/nesc_*.yaml``. The reference CSVs stay outside the
-repository (read-only, 34 MB); set ``TERMINAL_SIM_NESC_DIR`` to point elsewhere than
-``../shared/nesc`` (beside the checkout). The tests that need them are skipped when they are missing.
+The vehicle and aero files are ``test/data/nesc_*.yaml``. The reference data (the SIM 04-06
+columns these tests read, and the spread file) are in ``test/data/nesc/``, whose README names
+their source; a missing file fails the test that reads it.
 
 The analytic checks (free fall in vacuum, torque-free asymmetric body) need no reference data.
 
@@ -32,7 +32,6 @@ from __future__ import annotations
 import csv
 import functools
 import math
-import os
 import re
 import sys
 from dataclasses import dataclass
@@ -51,11 +50,10 @@ from terminal_sim_ros.core.simulation import Simulation, WindSample
 
 Arr = npt.NDArray[np.float64]
 
-NESC_DIR = Path(os.environ.get('TERMINAL_SIM_NESC_DIR',
-                               Path(__file__).resolve().parents[3] / 'shared' / 'nesc'))
 CASE_DIRS = {2: 'Atmos_02_TumblingBrickNoDamping', 3: 'Atmos_03_TumblingBrickDamping',
              4: 'Atmos_04_DroppedSphereRoundNonRotation'}
 DATA_DIR = Path(__file__).resolve().parent.parent / 'data'
+NESC_DIR = DATA_DIR / 'nesc'
 BRICK = DATA_DIR / 'nesc_brick.yaml'                      # damping aero (case 3)
 BRICK_NO_DAMPING_AERO = DATA_DIR / 'nesc_brick_no_damping_aero.yaml'   # case 2
 BRICK_AERO = DATA_DIR / 'nesc_brick_aero.yaml'            # generated
@@ -76,10 +74,6 @@ DT_S = 0.01                          # the SIM 05 output step
 # a regularising speed far below any airspeed of the run after the first instant; at t = 0
 # the airspeed is exactly zero, the rate terms are then large but multiply qbar = 0
 V_REG_MPS = 1e-6
-
-needs_nesc = pytest.mark.skipif(not (NESC_DIR / 'consensus_spread.txt').is_file(),
-                                reason=f'NESC reference data not found in {NESC_DIR}')
-
 
 # --------------------------------------------------------------------------------------------
 # Generated aero tables
@@ -533,7 +527,6 @@ BRICK_SIGNALS = [f'eulerAngle_deg_{a}' for a in ('Roll', 'Pitch', 'Yaw')] + \
     [f'bodyAngularRateWrtEi_deg_s_{a}' for a in ('Roll', 'Pitch', 'Yaw')]
 
 
-@needs_nesc
 @pytest.mark.parametrize('case', [2, 3])
 @pytest.mark.parametrize('signal', BRICK_SIGNALS)
 def test_nesc_brick_attitude_and_rates_within_the_spread(case: int, signal: str) -> None:
@@ -551,7 +544,6 @@ def test_nesc_brick_attitude_and_rates_within_the_spread(case: int, signal: str)
     assert err <= tol, msg
 
 
-@needs_nesc
 @pytest.mark.parametrize('case', [2, 3])
 @pytest.mark.parametrize('signal', ['altitudeMsl_ft', 'feVelocity_ft_s_Z'])
 def test_nesc_brick_translation_differs_by_the_coriolis_term_only(case: int,
@@ -611,7 +603,6 @@ SPHERE_SIGNALS = ['altitudeMsl_ft', 'feVelocity_ft_s_Z', 'mach', 'dynamicPressur
                   'airDensity_slug_ft3'] + BRICK_SIGNALS
 
 
-@needs_nesc
 @pytest.mark.parametrize('signal', SPHERE_SIGNALS)
 def test_nesc_sphere_within_the_spread(signal: str) -> None:
     """Case 4: translation, air data, attitude and the constant body rates against SIM 05."""
