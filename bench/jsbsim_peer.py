@@ -7,7 +7,7 @@ processes) with JSBSim's Python module, so the two can be timed side by side on
 the same machine.  It deliberately imports nothing from ``terminal_sim_ros``:
 only ``jsbsim`` and the standard library.
 
-JSBSim specifics handled here (see ``reference/jsbsim.md`` in the shared notes):
+JSBSim specifics handled here:
 
 * **Flap property typo (1.3.3).**  ``L17.xml`` normalises ``fcs/flaps-pos-deg``
   while the flap kinematic writes ``fcs/flap-pos-deg``; an unmodified model
@@ -124,8 +124,8 @@ def make_l17(rate_hz: float, *, flaps_fixed: bool = True) -> jsbsim.FGFDMExec:
     flaps_fixed:
         True (default): load a temporary copy of ``aircraft/L17/L17.xml`` in
         which the 1.3.3 typo ``fcs/flaps-pos-deg`` is corrected to
-        ``fcs/flap-pos-deg``, so the flaps act on lift and drag (jsbsim.md
-        §2.2 workaround b).  False: load the shipped file unchanged and define
+        ``fcs/flap-pos-deg``, so the flaps act on lift and drag (workaround
+        b).  False: load the shipped file unchanged and define
         the misspelt property before ``run_ic()`` (workaround a): the model then
         runs but its flaps have no aerodynamic effect.
 
@@ -230,7 +230,7 @@ def _init_approach(fdm: jsbsim.FGFDMExec, *, height_m: float, airspeed_mps: floa
     fdm["ic/vn-fps"] = vn / FT
     fdm["ic/ve-fps"] = 0.0
     fdm["ic/vd-fps"] = vd / FT
-    # IC-wind sign gotcha (jsbsim.md §3.1): the number the IC holds is handed
+    # IC-wind sign gotcha: the number the IC holds is handed
     # to FGWinds unchanged but read with the opposite sign.  We want the
     # physical wind to blow towards 270 (from 090), so we give the IC the
     # direction 270 ("from 270" in its own convention), i.e. the IC stores
@@ -761,7 +761,7 @@ def piloted_landing(rate_hz: float, *, crosswind_mps: float = 0.0, seed: int = 0
     landings is not one run repeated.  The approach reference speed stays
     ``airspeed_mps``.
 
-    Pilot (the structure of jsbsim.md §3.1, gains tuned for the L17; it reads
+    Pilot (successive loop closure, gains tuned for the L17; it reads
     only the aircraft state, never the wind):
 
     * approach: glide-path tracking on pitch attitude (the path runs through

@@ -1,4 +1,4 @@
-"""The numerical packages import no ROS module (design.md section 2).
+"""The numerical packages import no ROS module (they run and are tested without ROS).
 
 Walks the syntax tree of every module of core/, wind/, pilot/ and aerodb/ and fails on an
 import of rclpy, a *_msgs package, rosbags, rosidl or builtin_interfaces, naming the file and

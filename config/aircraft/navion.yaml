@@ -5,9 +5,9 @@
 #   [S1] NASA LaRCsim Navion model (navion_aero.c, navion_gear.c)   [S2][S3] Nelson,
 #   Flight Stability and Automatic Control, 2nd ed. (Navion data, via public transcriptions)
 #   [S6] Embry-Riddle DATCOM Navion geometry   [S7] RCAIDE Navion   [S8] FlightGear YASim
-#   Ryan Navion (E. Baranger)   [P1] Plane & Pilot "Ryan Navion"   [M] reference/models.md
-#   (gear sizing worked example)   [E] engineering estimate (the working is given).
-# The gear data are the weakest: no service manual or TCDS was available (navion.md 1.4).
+#   Ryan Navion (E. Baranger)   [P1] Plane & Pilot "Ryan Navion"   [M] the gear sizing and
+#   typical values of docs/model.md section 9.5   [E] engineering estimate (the working is given).
+# The gear data are the weakest: no service manual or TCDS was available.
 schema_version: 1
 name: navion
 description: Ryan Navion, 2750 lb, landing gear down, 205 hp Continental E-185
@@ -33,26 +33,26 @@ engine:
   efficiency_table:                    # [E] two-blade variable-pitch propeller held at one
     advance_ratio: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2]
     efficiency: [0.0, 0.18, 0.35, 0.48, 0.60, 0.70, 0.77, 0.81, 0.82, 0.80, 0.74, 0.55]
-  static_thrust_max_n: 3000.0          # [E] 2.5-3.5 kN static thrust, models.md section 3
+  static_thrust_max_n: 3000.0          # [E] 2.5-3.5 kN static thrust
   throttle_time_constant_s: 0.3        # [E] piston engine spool-up
   idle_power_fraction: 0.04            # [E] idle power about 8 hp
   thrust_point_m: [2.44, 0.0, 0.0]     # propeller hub 2.44 m ahead of the CG [S8] (derived)
   thrust_axis: [1.0, 0.0, 0.0]         # [E] thrust line through the CG
 
-controls:                              # travel limits were not found (navion.md 4) [E]
+controls:                              # travel limits were not found [E]
   elevator:            {min: -0.436, max: 0.262, rate_per_s: 1.0, time_constant_s: 0.05}  # -25/+15 deg
   aileron:             {min: -0.349, max: 0.349, rate_per_s: 1.0, time_constant_s: 0.05}  # +-20 deg
   rudder:              {min: -0.436, max: 0.436, rate_per_s: 1.0, time_constant_s: 0.05}  # +-25 deg
   flap:                {min: 0.0, max: 0.524, rate_per_s: 0.07, time_constant_s: 0.0}   # 30 deg [S6], hydraulic ~7 s
   throttle:            {min: 0.0, max: 1.0, rate_per_s: 2.0, time_constant_s: 0.0}
-  nose_wheel_steering: {min: -0.262, max: 0.262, rate_per_s: 0.5, time_constant_s: 0.05}  # +-15 deg, C172RG-like [M 3]
-  brake_time_constant_s: 0.15          # [E] [M 3] brake lag 0.2 s (CSP)
+  nose_wheel_steering: {min: -0.262, max: 0.262, rate_per_s: 0.5, time_constant_s: 0.05}  # +-15 deg, C172RG-like (its POH)
+  brake_time_constant_s: 0.15          # [E] brake lag about 0.2 s
 
 # Gear: contact_point_m is the tire's lowest point with the strut fully extended and the tire
 # unloaded; the strut axis is the direction the wheel moves as the strut compresses.
 # Positions [S8] shifted to the Nelson CG; the mains are set 0.22 m aft of the CG (the [S8]
-# positions put them only 0.07 m aft, which navion.md 1.4 flags), giving 13 % of the weight
-# on the nose wheel ([M] estimate 12 %). Strut sizing from the [M] 1.3 worked example.
+# positions put them only 0.07 m aft, 5 % of the weight on the nose), giving 13 % of the
+# weight on the nose wheel. Strut sizing as in [M].
 gear:
   - name: nose
     contact_point_m: [1.45, 0.0, 1.30]  # [S8] nose x; tip set so it sits about 1.5 deg nose-up at rest [E]
@@ -67,18 +67,18 @@ gear:
       polytropic_exponent: 1.1          # [M] dynamic
       orifice_compression_n_s2_per_m2: 800.0   # [E] scaled from the main
       orifice_rebound_n_s2_per_m2: 2800.0      # [M] 3-4 x compression
-      damping_linear_n_s_per_m: 800.0          # [M] 1.2 linear term keeps the rate Lipschitz
+      damping_linear_n_s_per_m: 800.0          # [M] the linear term keeps the rate Lipschitz
       seal_friction_fraction: 0.07      # [M] mu_s = 0.07
-    tire:                               # 5.00-5 [M 2.1]
+    tire:                               # 5.00-5 [M]
       stiffness_n_per_m: 8.0e4
       damping_n_s_per_m: 200.0
       bottoming_deflection_m: 0.10      # [M] 90 % of the 0.115 m section height
       bottoming_stiffness_n_per_m: 1.0e6
     friction:
-      mu_peak: 0.8                      # [M 2.5] dry
+      mu_peak: 0.8                      # [M] dry
       mu_rolling: 0.02
       mu_brake: 0.0
-      cornering_per_rad: 7.7            # [M 2.3] JSBSim Pacejka initial slope B*C*D
+      cornering_per_rad: 7.7            # [M] JSBSim Pacejka initial slope B*C*D
       relaxation_lateral_m: 0.25        # [E] about the tire radius
       longitudinal_stiffness: 15.0      # [E]
       relaxation_longitudinal_m: 0.2    # [E]
@@ -95,18 +95,18 @@ gear:
       polytropic_exponent: 1.1          # [M]
       orifice_compression_n_s2_per_m2: 2000.0  # [M] 1.5 x static at 2 m/s
       orifice_rebound_n_s2_per_m2: 7000.0      # [M] 3-4 x
-      damping_linear_n_s_per_m: 1500.0         # [M] 1.2
+      damping_linear_n_s_per_m: 1500.0         # [M]
       seal_friction_fraction: 0.07      # [M]
-    tire: &main_tire                    # 6.00-6 [M 2.1]
+    tire: &main_tire                    # 6.00-6 [M]
       stiffness_n_per_m: 1.1e5
       damping_n_s_per_m: 300.0
       bottoming_deflection_m: 0.13      # [M] 90 % of 0.146 m
       bottoming_stiffness_n_per_m: 1.5e6
     friction: &main_friction
-      mu_peak: 0.8                      # [M 2.5]
-      mu_rolling: 0.02                  # [M 2.5]
+      mu_peak: 0.8                      # [M]
+      mu_rolling: 0.02                  # [M]
       mu_brake: 0.6                     # LaRCsim Navion maximum braking mu [S1]
-      cornering_per_rad: 7.7            # [M 2.3]
+      cornering_per_rad: 7.7            # [M]
       relaxation_lateral_m: 0.3         # [E]
       longitudinal_stiffness: 15.0      # [E]
       relaxation_longitudinal_m: 0.2    # [E]
@@ -132,7 +132,7 @@ structure_points:
     damping_n_s_per_m: 5.0e3
     mu: 0.6
   - name: tail
-    point_m: [-5.60, 0.0, 0.10]        # tail skid point [S8], 13 deg tail-strike attitude (navion.md)
+    point_m: [-5.60, 0.0, 0.10]        # tail skid point [S8], 13 deg tail-strike attitude (derived)
     stiffness_n_per_m: 2.0e5
     damping_n_s_per_m: 5.0e3
     mu: 0.6

@@ -33,7 +33,7 @@ dynamics_node:
     # /controls/command and of the wind topics); then an ERROR and exit code 3
     discovery_timeout_s: 30.0
     # wall seconds the matches must hold before the first publication (a match can be seen
-    # before the reader side is ready, reference/ros2.md 2.4)
+    # before the reader side is ready)
     discovery_grace_s: 0.5
     # simulated duration (s); <= 0: the scenario's run.duration_s
     duration_s: 0.0

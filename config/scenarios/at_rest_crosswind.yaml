@@ -1,5 +1,6 @@
 # Parked on the runway, brakes on, engine idle, in a steady 10 m/s crosswind from the left
-# for 60 s: the airplane must stay put (JSBSim is known to oscillate here, reference/jsbsim.md).
+# for 60 s: the airplane must stay put (JSBSim's aircraft oscillate here,
+# JSBSim-Team/jsbsim issue #89 and pull request #1493).
 schema_version: 1
 name: at_rest_crosswind
 description: parked, brakes on, idle, 10 m/s crosswind from the left, 60 s

@@ -54,7 +54,7 @@ B_M = 10.18
 C_M = 1.737
 ASPECT = B_M * B_M / S_M2
 # ground-effect reference: MAC quarter chord, 0.08 m ahead of and 0.50 m below the CG
-# (Datcom deck: CG 1.65 ft above the wing root chord; navion.md 1.1 MAC position)
+# (Datcom deck: CG 1.65 ft above the wing root chord; MAC position from its planform)
 GE_REF_M = (0.08, 0.0, 0.50)
 HB_FREE = 10.0
 
@@ -75,7 +75,7 @@ CNP = -0.0575
 CLR = 0.107
 CNR = -0.125
 CL_DA = -0.134
-CN_DA = 0.0035        # adverse yaw in this sign convention (navion.md 3.3)
+CN_DA = 0.0035        # adverse yaw in this sign convention (the published sign is disputed)
 CY_DR = 0.157
 CL_DR = 0.0107
 CN_DR = -0.072

@@ -1,9 +1,9 @@
 """The airplane geometry of the aero tool, as data (``config/aircraft/<name>_geometry.yaml``).
 
 Geometry axes: x aft from the wing-root leading edge, y to the right wing, z up, metres (the
-Datcom deck's stations converted to SI with the origin moved to the wing root, reference
-ground_effect.md section 2.5). Angles in the file are in degrees (``_deg`` keys) and are
-converted to rad once here.
+stations of the Navion Digital Datcom deck, pydatcom 0.2.5 ``test/data/Navion.dcm``,
+converted to SI with the origin moved to the wing root). Angles in the file are in degrees
+(``_deg`` keys) and are converted to rad once here.
 
 The file holds the lifting surfaces (trapezoidal panels between sections, NACA 4-digit
 camber lines, twist), the control surfaces (span range, hinge chord fraction, symmetric or

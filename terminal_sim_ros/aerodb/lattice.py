@@ -11,7 +11,8 @@ the three-quarter chord, mid-strip. Camber, twist and control deflections turn t
 normals only (thin-airfoil boundary condition, as AVL does), so a deflection changes the
 boundary condition and not the geometry.
 
-Placement (ground_effect.md section 4, item 1): the airplane is pitched nose-up by alpha
+Placement (docs/model.md section 6; an image plane fixed to the body axes, as AVL's is,
+would tilt the ground with alpha): the airplane is pitched nose-up by alpha
 (and optionally banked) about the moment reference point, then put with its ground-effect
 reference point at the wanted height over a level ground plane z = 0; the free stream is
 along +x of this *solver frame* (x downstream, y right, z up), parallel to the ground, and

@@ -21,7 +21,7 @@ step); angles at touchdown that the summary lacks (angle of attack, sideslip) ar
 history interpolated to that instant.
 
 The lateral gear loads are compared with the side-load condition of 14 CFR 23.485 (pre
-Amendment 23-64, ``reference/models.md`` 6.3): level attitude, mains only, 1.33 W of
+Amendment 23-64): level attitude, mains only, 1.33 W of
 vertical reaction shared by the mains, a side load of 0.5 W inboard on one main gear and
 0.33 W outboard on the other (:func:`side_load_condition`). W is the weight of the sweep's
 base airplane (mass times standard gravity).

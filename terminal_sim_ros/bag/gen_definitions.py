@@ -36,7 +36,7 @@ ROOT_TYPES = (
 PRIMITIVES = frozenset({'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16',
                         'uint16', 'int32', 'uint32', 'int64', 'uint64', 'string', 'wstring',
                         'time', 'duration'})
-# rosbag2's LocalMessageDefinitionSource dependency pattern (ros2.md section 1.2)
+# rosbag2's LocalMessageDefinitionSource dependency pattern (ros2/rosbag2, rosbag2_cpp)
 FIELD_TYPE = re.compile(r'(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+')
 
 

@@ -2,8 +2,8 @@
 
 rosbag2 stores each channel's schema as the root type's ``.msg`` text followed by every
 dependency's text (depth first, each dependency once, visited in sorted order), each after a
-line of 80 ``=`` and a ``MSG: pkg/Type`` line (``LocalMessageDefinitionSource::get_full_text``;
-``shared/reference/ros2.md`` section 1.2). The texts and RIHS01 hashes come from
+line of 80 ``=`` and a ``MSG: pkg/Type`` line (``LocalMessageDefinitionSource::get_full_text``
+of ros2/rosbag2, ``rosbag2_cpp``). The texts and RIHS01 hashes come from
 :mod:`terminal_sim_ros.bag.definitions`, generated from the Kilted message packages.
 """
 

@@ -1,8 +1,9 @@
 """A rosbag2-compatible MCAP writer on the plain ``mcap`` package, fed serialized messages.
 
-What it writes is what rosbag2's MCAP storage plugin writes (``shared/reference/ros2.md``
-section 1): a bag directory ``OUT/`` holding ``OUT_0.mcap`` (profile ``ros2``, one
-``ros2msg`` schema per type with rosbag2's concatenated definition text, one ``cdr``
+What it writes is what rosbag2's MCAP storage plugin writes (ros2/rosbag2,
+``rosbag2_storage_mcap/src/mcap_storage.cpp``): a bag directory ``OUT/`` holding
+``OUT_0.mcap`` (profile ``ros2``, one ``ros2msg`` schema per type with rosbag2's
+concatenated definition text, one ``cdr``
 channel per topic whose metadata carries ``offered_qos_profiles`` (version 9 YAML) and
 ``topic_type_hash`` (RIHS01), zstd-compressed chunks, a ``rosbag2`` metadata record at open
 and at close) and ``OUT/metadata.yaml``.

@@ -1,6 +1,6 @@
 """Frames and rotations.
 
-Frames (design.md section 3):
+Frames (docs/model.md section 1):
 
 - ``rwy``: the runway frame, NED rotated to the runway: origin at the threshold on the
   centerline, x along the landing direction, y to the right, z down. The flat Earth of the

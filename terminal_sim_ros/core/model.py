@@ -12,8 +12,8 @@ sums, in body axes about the actual CG:
   with the Gagg-Ferrar altitude lapse of piston power (Gudmundsson, *General Aviation
   Aircraft Design*, section 7.2);
 - per gear leg an oleo-pneumatic strut in series with a point-contact tire, massless wheel
-  (Milwitzky & Cook, NACA Report 1154; the massless-wheel first-order strut of
-  ``reference/models.md`` section 1.2): polytropic gas spring, orifice damping with its own
+  (Milwitzky & Cook, NACA Report 1154; the wheel massless, so the stroke is a first-order
+  state, docs/model.md section 9.2): polytropic gas spring, orifice damping with its own
   rebound coefficient, seal friction, end stops, and a tire with a bottoming spring;
 - tire friction from a relaxation-length (brush/bristle) model per direction
   (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., section 7.2: first-order lateral

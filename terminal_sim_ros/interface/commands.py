@@ -2,8 +2,8 @@
 
 Pure Python (no ROS import), so the rules are unit-tested without DDS; the dynamics node
 feeds it the fields of each sensor_msgs/JointState it receives. It implements the command
-rules of design.md section 5 ("Bad commands (NaN, unknown names, out of range, stale)
-never reach the physics: they are rejected or clipped, counted and reported"):
+rules of the graph's contract (bad commands, NaN, unknown names, out of range or stale,
+never reach the physics: they are rejected or clipped, counted and reported):
 
 - ``len(names) != len(positions)``: the whole message is rejected (``length_mismatch``);
 - header stamp older than ``now - stale_s``: rejected (``stale``);

@@ -1,6 +1,6 @@
 """The one place where frames flip between the core and ROS (REP 103).
 
-Core frames (design.md section 3): ``rwy`` = runway frame, x along the landing direction,
+Core frames (docs/model.md section 1): ``rwy`` = runway frame, x along the landing direction,
 y right, z down; ``body`` = FRD at the CG. ROS frames: world ``runway`` = x along the
 runway, y left, z up; body ``base_link`` = x forward, y left, z up (FLU), origin at the CG.
 

@@ -1,6 +1,6 @@
 """The dynamics node: the airplane of a scenario, stepped in paced or lockstep time.
 
-The node owns simulation time (design.md section 5). Every control period (the scenario's
+The node owns simulation time. Every control period (the scenario's
 ``run.control_period_s``, a whole number of integration steps ``run.dt_s``) it publishes the
 state at the period's start, ``/clock`` first, then every state topic of
 :func:`terminal_sim_ros.bag.topics.contract` that the dynamics node publishes, all stamped

@@ -1,7 +1,7 @@
 """recorder_node: record topics to a rosbag2-compatible MCAP bag, from raw (CDR) messages.
 
-An rclpy stand-in for ``ros2 bag record -s mcap`` (``shared/reference/ros2.md`` sections 1
-and 2), writing through :class:`terminal_sim_ros.bag.writer.BagWriter`::
+An rclpy stand-in for ``ros2 bag record -s mcap`` (the bag layout of rosbag2's MCAP storage
+plugin), writing through :class:`terminal_sim_ros.bag.writer.BagWriter`::
 
     recorder_node --ros-args -p output:=flight -p contract_scenario:=crosswind_8mps \\
         -p use_sim_time:=true

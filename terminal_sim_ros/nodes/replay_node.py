@@ -1,6 +1,6 @@
 """replay_node: publish a bag's messages again, raw, with their recorded timing.
 
-An rclpy stand-in for ``ros2 bag play`` (``shared/reference/ros2.md`` section 2)::
+An rclpy stand-in for ``ros2 bag play``::
 
     replay_node --ros-args -p bag:=flight -p rate:=2.0 -p min_subscribers:=1
 

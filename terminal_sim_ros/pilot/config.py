@@ -119,7 +119,7 @@ class Crosswind:
 
 @dataclass(frozen=True, slots=True)
 class Flare:
-    """Exponential flare with an offset (``reference/models.md`` 4.3).
+    """Exponential flare with an offset (docs/model.md section 14).
 
     Sink command ``-(h / tau) - touchdown_sink`` on the main-wheel height h; it starts at
     ``h = tau (sink - touchdown_sink)`` (within the bounds), so the command is continuous
@@ -479,7 +479,7 @@ def sideslip_ratios(sim: Simulation, x_ref: Arr, act_ref: Arr
 
     Solves ``L_beta + L_da ka + L_dr kr = 0``, ``N_beta + N_da ka + N_dr kr = 0`` for the
     aileron ``ka`` and rudder ``kr`` per rad of sideslip (the steady-sideslip trim of
-    ``reference/models.md`` 4.2, linearised in the moments), and returns with them the
+    docs/model.md section 14, linearised in the moments), and returns with them the
     lateral load factor of that sideslip per rad and per Pa of dynamic pressure,
     ``(Y_beta + Y_da ka + Y_dr kr) / (m g q)``. Derivatives by central differences at
     ``x_ref``.

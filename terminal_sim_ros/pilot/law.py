@@ -4,9 +4,10 @@
 current mode. The parameter and state arrays come from :mod:`terminal_sim_ros.pilot.config`
 (layouts in :mod:`terminal_sim_ros.pilot.layout`).
 
-Structure (successive loop closure, Stevens & Lewis / Blakelock style, ``reference/models.md``
-section 4): inner loops on pitch attitude (elevator), bank (aileron) and heading (rudder),
-each with an integrator and anti-windup, gains scheduled with q_ref / q; outer loops:
+Structure (successive loop closure, Stevens & Lewis, *Aircraft Control and Simulation*, and
+Blakelock, *Automatic Control of Aircraft and Missiles*; docs/model.md section 14): inner
+loops on pitch attitude (elevator), bank (aileron) and heading (rudder), each with an
+integrator and anti-windup, gains scheduled with q_ref / q; outer loops:
 
 - vertical: glide-path height error -> climb-rate command -> flight-path command ->
   pitch command ``theta = <alpha cos(phi) + beta sin(phi)> + gamma_cmd`` (the bracket
@@ -17,14 +18,14 @@ each with an integrator and anti-windup, gains scheduled with q_ref / q; outer l
   the measured lateral specific force, ``g (cos(phi) ny + sin(phi) nz) = a_cmd`` (plus the
   side force the commanded sideslip will add, so a de-crab banks as the sideslip builds),
   limited near the ground so the wingtip keeps a margin (the PX4 ``constrainRollNearGround``
-  idea of models.md 6.2, with the airplane's own tip geometry); heading by rudder to the
+  idea, with the airplane's own tip geometry); heading by rudder to the
   runway (wing-low) or into the wind (crab); steady-sideslip feed-forwards (aileron from the
   measured sideslip, rudder from the sideslip the heading command needs in the wind
   estimated as ground velocity minus air velocity), their ratios from the model's own
   derivatives;
 - wing-low beyond ``max_sideslip`` keeps the rest of the drift angle as crab (the
   combination the FAA Airplane Flying Handbook allows);
-- flare (models.md 4.3): from the main-wheel height tau (sink - touchdown sink), sink
+- flare (docs/model.md 14): from the main-wheel height tau (sink - touchdown sink), sink
   command ``-(h / tau) - touchdown sink``, power to idle over the flare, hold-off while
   fast; de-crab (crab technique): heading to the runway at the de-crab height while the
   bank law keeps the track;

@@ -1,8 +1,8 @@
 """Print the tables of docs/aero_tool.md from the shipped Navion lattice database.
 
 Run: ``python test/aerodb/report_navion.py`` (not a test; the numbers in the document come
-from here). Published values: Nelson / Teper (navion.md 3.2, 3.3), the Navion Datcom deck
-and the free-air AVL model (ground_effect.md 3).
+from here). Published values: Nelson / Teper, the Navion Datcom deck (pydatcom 0.2.5
+``test/data/Navion.dcm``) and a free-air AVL model of the deck's geometry without fuselage.
 """
 
 from __future__ import annotations

@@ -3,8 +3,8 @@
 - It is the tool's output for the shipped geometry (the geometry's hash is in its
   provenance), in the core's format, with the kinds of terms of the classic database.
 - Free air, at the Nelson reference condition (CL 0.41, Mach 0.158): derivatives against the
-  published set (Nelson, *Flight Stability and Automatic Control*, 2nd ed.; navion.md 3.2,
-  3.3), with the bounds the comparison table of docs/aero_tool.md explains.
+  published set (Nelson, *Flight Stability and Automatic Control*, 2nd ed., Navion
+  data), with the bounds the comparison table of docs/aero_tool.md explains.
 - Ground effect as a function of h/b (alpha 4 deg, flaps 0 and 30): more lift, less drag,
   a nose-down pitching moment, more up-elevator to trim, more roll damping and dihedral
   effect, less downwash lag; each monotonic toward the ground and small at one span.
@@ -95,7 +95,7 @@ def test_free_air_derivatives_against_nelson(reference: dict[str, float], name: 
 
 
 def test_damping_in_pitch_against_datcom(reference: dict[str, float]) -> None:
-    """CL_q and Cm_q against the Navion Datcom deck (7.7 and -14.9, ground_effect.md 3);
+    """CL_q and Cm_q against the Navion Datcom deck (7.7 and -14.9);
     Nelson's CL_q = 3.8 leaves out the tail's share."""
     assert reference['CL_q'] == pytest.approx(7.7, rel=0.3)
     assert reference['Cm_q'] == pytest.approx(-14.9, rel=0.15)

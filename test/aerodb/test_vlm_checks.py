@@ -6,7 +6,7 @@
   the number of strips; an elliptic span loading; near-field and Trefftz lift agree.
 - Prandtl-Glauert: the lift slope grows as Helmbold's formula with A beta.
 - Image method: at a very large height the ground changes nothing; a changed height
-  changes the result (ground_effect.md section 4, item 2); a flat elliptic wing's induced
+  changes the result (no cached factorisation survives it); a flat elliptic wing's induced
   drag factor follows Wieselsberger's fit (NACA TM-77, as quoted by Nicolai & Carichner)
   and Digital Datcom's GRDEFF where the fit is valid.
 - Linearisation: the alpha derivative equals the finite difference of pitched solves; the
@@ -122,7 +122,7 @@ def test_a_very_high_ground_is_free_air() -> None:
 
 
 def test_a_changed_height_changes_the_result() -> None:
-    """No cached factorisation survives a new height (ground_effect.md 4.2)."""
+    """No cached factorisation survives a new height."""
     s = _solver(6.0, 41, 2)
     r2 = s.solve(4.0 * DEG, 0.2 * s.geom.span_m, 0.0)[0]
     r3 = s.solve(4.0 * DEG, 0.3 * s.geom.span_m, 0.0)[0]

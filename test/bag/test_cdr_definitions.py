@@ -2,7 +2,7 @@
 
 The definitions must hash (RIHS01) to what rosidl generated and what rosbags' Kilted store
 computes (AnyReader refuses a bag whose embedded text does not hash to the stored value),
-and must be concatenated in rosbag2's order (shared/reference/ros2.md section 1.2). The
+and must be concatenated in rosbag2's order (its LocalMessageDefinitionSource). The
 vectorised encoder must produce, byte for byte, what rosbags' CDR serializer produces.
 """
 

@@ -1,5 +1,5 @@
 """The bag of an offline run: readable by rosbags and by the plain mcap reader, shaped as
-rosbag2 writes it (shared/reference/ros2.md section 1.1), and holding the run's values.
+rosbag2's MCAP storage plugin writes it, and holding the run's values.
 
 The run is calm_no_flare (60 s at 5 ms: flight, touchdown, a propeller strike, rollout).
 """

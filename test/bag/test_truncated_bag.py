@@ -1,4 +1,4 @@
-"""A bag cut off still reads up to its last complete chunk (design.md section 6).
+"""A bag cut off still reads up to its last complete chunk.
 
 Both ways a recording ends early: the file truncated, and the writer killed before closing.
 """

@@ -3,7 +3,7 @@
 Statics (rigid body on three supports, statically determinate): the normal forces add up to
 the weight and their moments about the CG cancel, so each leg's load follows from the
 geometry alone. The JSBSim ground-reaction test does the same with its "tripod"
-(JSBSim-Team/jsbsim tests/TestGndReactions.py, ../shared/ground_refs/README.md); the
+(JSBSim-Team/jsbsim tests/TestGndReactions.py, on its tests/tripod.xml); the
 fixture test/data/core_tripod.yaml is that tripod in this simulator's format.
 
 Strut: a polytropic gas spring, F = p0 A (V0 / (V0 - A s))^n (Milwitzky & Cook, NACA

@@ -8,8 +8,8 @@ Databases: malformed files are refused with a ConfigError naming the file and th
 key; the nonlinear ``navion`` database has the classic ground-effect trends (Datcom 4.7.1:
 more lift and less induced drag near the ground, less tail downwash hence a nose-down
 increment) and a stall; the ``navion_linear`` database reproduces the published Nelson/Teper
-derivatives (../shared/reference/navion.md sections 3.2 and 3.3, from Nelson, *Flight
-Stability and Automatic Control*, 2nd ed.).
+derivatives (Nelson, *Flight Stability and Automatic Control*, 2nd ed., the Navion data as
+public transcriptions of the book give it, which agree with each other).
 """
 
 from __future__ import annotations
@@ -345,7 +345,7 @@ def test_lift_has_a_stall_maximum_between_12_and_18_deg(navion_db: AeroDatabase,
 
 # --- the linear database against the published derivatives ------------------------------
 
-# Nelson, 2nd ed., Navion (via ../shared/reference/navion.md sections 3.2, 3.3), per rad;
+# Nelson, 2nd ed., Navion (as public transcriptions of the book give it), per rad;
 # rate derivatives per unit of q c/2V, p b/2V, r b/2V, alpha-dot c/2V.
 NELSON = {
     ('CL', 'alpha_rad'): 4.44, ('CD', 'alpha_rad'): 0.33, ('Cm', 'alpha_rad'): -0.683,
@@ -386,10 +386,10 @@ def test_linear_database_trim_coefficients_and_neglected_terms(linear_db: AeroDa
 
 def test_linear_database_disputed_aileron_and_rudder_cross_terms(linear_db: AeroDatabase
                                                                  ) -> None:
-    """C_n_da and C_l_dr, where the transcriptions of Nelson disagree (navion.md 3.3).
+    """C_n_da and C_l_dr, where the transcriptions of Nelson disagree.
 
     Decided from the LaRCsim dimensional derivatives (NASA LaRCsim navion_aero.c,
-    U0 = 176 ft/s, rho 0.002378 slug/ft3, as tabulated in navion.md 3.3): L_dr = 2.548 1/s^2
+    U0 = 176 ft/s, rho 0.002378 slug/ft3): L_dr = 2.548 1/s^2
     and N_da = -0.2218 1/s^2 (LaRCsim's aileron positive the other way). C = dimensional *
     I / (q S b). And from physics: the aileron that rolls left (right aileron down) yaws
     right (adverse yaw), so C_n_da has the opposite sign of C_l_da.

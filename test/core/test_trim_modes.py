@@ -92,7 +92,7 @@ def test_nelson_trim_is_steady_level_flight(linear_navion: Aircraft,
                                      mach=float(y[L.Y_MACH]))['CL']
     # the thrust has a vertical component T sin(alpha) ~ 1 N of 12 kN at this trim
     assert cl == pytest.approx(cl_needed, rel=1e-3)
-    assert cl_needed == pytest.approx(0.406, abs=0.001)           # navion.md 3.1: 0.406
+    assert cl_needed == pytest.approx(0.406, abs=0.001)           # Nelson's Navion point: 0.406
     # Nelson's trim: body = stability axes, alpha near zero, wings level
     assert abs(nelson_trim.alpha_rad) < math.radians(0.5)
     assert nelson_trim.phi_rad == pytest.approx(0.0, abs=1e-9)
@@ -138,7 +138,7 @@ def test_spiral_root_matches_nelson_within_10_percent(sim_modes: dict[str, Mode]
     """The spiral is a slow, stable real root (measured 6.4 % from Nelson's).
 
     Nelson's N_beta = 4.488 1/s^2 corresponds to C_n_beta = 0.0701, the database has the
-    tabulated 0.071 (navion.md 3.3): with N_beta scaled to 0.071 the printed matrix gives the
+    tabulated 0.071 (Nelson's table): with N_beta scaled to 0.071 the printed matrix gives the
     simulator's spiral root to within 1 % (measured 0.05 %).
     """
     ref = nelson_modes['spiral'].real

@@ -1,5 +1,5 @@
-# Test fixture: the JSBSim ground-reaction "tripod" (JSBSim-Team/jsbsim tests/tripod.xml, as
-# described in ../shared/ground_refs/README.md) in this simulator's format, for
+# Test fixture: the JSBSim ground-reaction "tripod" (JSBSim-Team/jsbsim tests/tripod.xml, the
+# model of its tests/TestGndReactions.py) in this simulator's format, for
 # test/core/test_gear_static.py. Weight 3000 lbf, inertias 1 slug ft2, no aerodynamics, no
 # engine, no point masses. Three contacts 0.2 ft below the CG at x, y = (1.0, 0) ft and
 # (-0.5, +-1.0) ft, each with a 10000 lbf/ft spring (here the tire). JSBSim's contacts are bare

@@ -1,4 +1,4 @@
-"""Command validation (nodes/command_filter.py): every rule of design.md section 5 for the
+"""Command validation (nodes/command_filter.py): every rule of the graph's contract for the
 commands on /controls/command, without DDS.
 
 Rules: a names/positions length mismatch, a stale or a future stamp reject the message; an

@@ -1,4 +1,4 @@
-"""The pilot package imports no ROS module (design.md section 2, style.md B1)."""
+"""The pilot package imports no ROS module (it runs and is tested without ROS)."""
 
 from __future__ import annotations
 

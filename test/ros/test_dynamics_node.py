@@ -1,6 +1,6 @@
 """The dynamics node over real DDS (nodes/dynamics_node.py), and its closed loop without DDS.
 
-What is checked, against design.md section 5 and the issue "ROS 2 node graph":
+What is checked, against the graph's contract (the issue "ROS 2 node graph"):
 
 - (the session it drives, period by period, is tested without DDS in test/session);
 - lockstep with an external autopilot (a test-side rclpy node answering every

@@ -35,7 +35,7 @@ def spec(h_m: float, w20: float) -> tuple[float, float, float, float, float]:
     return sigma_w / base**0.4, sigma_w, h_ft / base**1.2 * FT, h_ft * FT, base
 
 
-# models.md section 5.2 table: h, L_u = L_v, L_w, sigma_u light / moderate / severe
+# worked by hand from MIL-F-8785C Figs. 10-11: h, L_u = L_v, L_w, sigma_u light / mod. / severe
 TABLE = [
     (3.0, 23.0, 3.0, (1.51, 3.03, 4.54)),
     (10.0, 67.0, 10.0, (1.46, 2.91, 4.37)),
