@@ -40,7 +40,11 @@ DEMO_BAG ?= demo_bags/crosswind_8mps_$(shell date +%Y%m%d_%H%M%S)
 demo: $(STAMP)
 	$(VENV)/bin/terminal-sim launch crosswind_8mps --lockstep --record $(DEMO_BAG)
 
+# the package's lint and type checks first (settings in pyproject.toml), then the suite
+LINT_PATHS := terminal_sim_ros test bench examples launch
 test: $(STAMP)
+	$(VENV)/bin/ruff check $(LINT_PATHS)
+	$(VENV)/bin/mypy
 	TERMINAL_SIM_REQUIRE_NETNS=1 $(ISOLATE) sh -c 'ip link set lo up && exec $(PY) -m pytest -q $(PYTEST_ARGS)'
 
 bench: $(STAMP)
