@@ -17,8 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions, load_aircraft, \
-    resolve_data_file
+from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions, load_aircraft, resolve_data_file
 from terminal_sim_ros.core.config import Section, load_versioned
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.trim import TrimError, TrimResult, trim_flight, trim_on_ground

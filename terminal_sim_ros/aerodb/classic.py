@@ -44,8 +44,7 @@ import numpy as np
 import numpy.typing as npt
 
 from terminal_sim_ros import __version__
-from terminal_sim_ros.core.aero import AeroDatabase, AeroReference, AeroTerm, \
-    aero_database_to_yaml
+from terminal_sim_ros.core.aero import AeroDatabase, AeroReference, AeroTerm, aero_database_to_yaml
 from terminal_sim_ros.core.tables import Table
 
 DEG = math.pi / 180.0

@@ -9,8 +9,8 @@ of ros2/rosbag2, ``rosbag2_cpp``). The texts and RIHS01 hashes come from
 
 from __future__ import annotations
 
-from functools import cache, lru_cache
 from collections.abc import Callable
+from functools import cache, lru_cache
 from typing import TYPE_CHECKING
 
 from terminal_sim_ros.bag.definitions import MSG_TEXT, TYPE_HASH

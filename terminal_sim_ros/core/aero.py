@@ -28,8 +28,15 @@ import yaml
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.config import Section, load_versioned
-from terminal_sim_ros.core.tables import (AXMETA_WIDTH, MAX_DIMS, META_WIDTH, Table, interp_packed,
-                                          pack_tables, shared_axes)
+from terminal_sim_ros.core.tables import (
+    AXMETA_WIDTH,
+    MAX_DIMS,
+    META_WIDTH,
+    Table,
+    interp_packed,
+    pack_tables,
+    shared_axes,
+)
 
 SCHEMA_VERSION = 1
 # dynamic pressure of lift, drag and pitching moment: the total one (DAVE-ML, Stevens &

@@ -35,9 +35,9 @@ from numba import njit
 
 from terminal_sim_ros.core import HOT_PATH
 from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core.aero import AeroArrays, pack_aero_arrays
 from terminal_sim_ros.core.atmosphere import isa
 from terminal_sim_ros.core.frames import air_velocity
-from terminal_sim_ros.core.aero import AeroArrays, pack_aero_arrays
 from terminal_sim_ros.core.tables import META_WIDTH, interp_row, locate_axes_flat
 
 Arr = npt.NDArray[np.float64]

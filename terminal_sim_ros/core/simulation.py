@@ -21,7 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.core.aero import AeroArrays, PackedAero, pack_aero
+from terminal_sim_ros.core.aero import PackedAero, pack_aero
 from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions, pack_params, propeller_table
 from terminal_sim_ros.core.errors import NumericalError
 from terminal_sim_ros.core.integrator import N_PEAK_LEG, N_PEAK_POINT, step

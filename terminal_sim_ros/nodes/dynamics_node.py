@@ -53,10 +53,10 @@ from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.interface.commands import REASONS, filter_command
 from terminal_sim_ros.nodes import conversions as C
 from terminal_sim_ros.nodes.common import (
-    Diagnostics,
     EXIT_FAILED,
     EXIT_OK,
     EXIT_TIMEOUT,
+    Diagnostics,
     ManagedNode,
     NodeConfigError,
     ParamSpec,

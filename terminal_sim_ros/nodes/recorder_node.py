@@ -83,7 +83,6 @@ from terminal_sim_ros.nodes.common import (
     declare_parameters,
     declare_topic_list,
     qos_keep_last,
-    quiet_pub,
     quiet_sub,
     run_node,
 )

@@ -48,8 +48,15 @@ from terminal_sim_ros.core.config import Section
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.scenario import FlightStart, Scenario
 from terminal_sim_ros.study import grid
-from terminal_sim_ros.wind.config import INTENSITY_W20_MPS, DiscreteGust, DrydenTurbulence, \
-    GustAxis, GustFrame, GustTrigger, SteadyWind
+from terminal_sim_ros.wind.config import (
+    INTENSITY_W20_MPS,
+    DiscreteGust,
+    DrydenTurbulence,
+    GustAxis,
+    GustFrame,
+    GustTrigger,
+    SteadyWind,
+)
 
 if TYPE_CHECKING:
     import pandas as pd

@@ -10,13 +10,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from aerodb_helpers import NAVION_GEOMETRY, NAVION_VLM
 
 from terminal_sim_ros.aerodb.build import make_solver
 from terminal_sim_ros.aerodb.geometry import load_geometry
 from terminal_sim_ros.aerodb.report import DatabaseView, derivatives, trim
 from terminal_sim_ros.blas import one_blas_thread
 from terminal_sim_ros.core.aero import load_aero_database
+
+from aerodb_helpers import NAVION_GEOMETRY, NAVION_VLM
 
 DEG = math.pi / 180.0
 # name: (Nelson, Datcom deck alpha 0..4, AVL alpha 4)

@@ -17,13 +17,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from aerodb_helpers import TINY_GEOMETRY
 
 from terminal_sim_ros.aerodb.build import build_database, fill_invalid, run_sweep, write_database
 from terminal_sim_ros.aerodb.cli import add_aero_subcommands
 from terminal_sim_ros.aerodb.geometry import load_geometry
 from terminal_sim_ros.core.aero import load_aero_database
 from terminal_sim_ros.core.errors import ConfigError
+
+from aerodb_helpers import TINY_GEOMETRY
 
 DEG = math.pi / 180.0
 

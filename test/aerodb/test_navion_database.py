@@ -20,12 +20,13 @@ import math
 
 import numpy as np
 import pytest
-from aerodb_helpers import NAVION_GEOMETRY, NAVION_VLM, ROOT
 
 from terminal_sim_ros.aerodb import corrections as C
 from terminal_sim_ros.aerodb.geometry import load_geometry
 from terminal_sim_ros.aerodb.report import DatabaseView, derivatives, trim
 from terminal_sim_ros.core.aero import load_aero_database
+
+from aerodb_helpers import NAVION_GEOMETRY, NAVION_VLM, ROOT
 
 DEG = math.pi / 180.0
 HB = np.array([0.07, 0.085, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0])

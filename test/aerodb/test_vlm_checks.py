@@ -24,12 +24,13 @@ import math
 
 import numpy as np
 import pytest
-from aerodb_helpers import NAVION_GEOMETRY, elliptic_geometry
 
 from terminal_sim_ros.aerodb.build import make_solver
 from terminal_sim_ros.aerodb.geometry import load_geometry
 from terminal_sim_ros.aerodb.lattice import build_lattice
 from terminal_sim_ros.aerodb.vlm import COEFS, PARAMS, LatticeSolver
+
+from aerodb_helpers import NAVION_GEOMETRY, elliptic_geometry
 
 DEG = math.pi / 180.0
 I = {c: i for i, c in enumerate(COEFS)}

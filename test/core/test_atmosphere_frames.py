@@ -19,9 +19,14 @@ import numpy as np
 import pytest
 
 from terminal_sim_ros.core.atmosphere import atmosphere
-from terminal_sim_ros.core.frames import (air_angles, dcm_body_from_rwy, dcm_body_from_wind,
-                                          dcm_rwy_from_body, euler_from_dcm_body_from_rwy,
-                                          euler_rates_from_body_rates)
+from terminal_sim_ros.core.frames import (
+    air_angles,
+    dcm_body_from_rwy,
+    dcm_body_from_wind,
+    dcm_rwy_from_body,
+    euler_from_dcm_body_from_rwy,
+    euler_rates_from_body_rates,
+)
 
 # USSA-1976 Table I, geometric altitude (m): T (K), p (Pa), rho (kg/m^3), a (m/s), as printed
 # (T to 1 mK, p and rho to 5 significant figures, a to 0.01 m/s).

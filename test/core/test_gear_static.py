@@ -24,7 +24,7 @@ from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions, load_aircraft
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.simulation import Commands, Simulation, StepOutput, WindSample
-from terminal_sim_ros.core.trim import TrimError, trim_on_ground
+from terminal_sim_ros.core.trim import trim_on_ground
 from terminal_sim_ros.runner import RunResult, make_simulation, run_scenario
 from terminal_sim_ros.scenario import Scenario, load_scenario, steady_wind_at
 

@@ -23,8 +23,7 @@ import yaml
 
 from terminal_sim_ros.core.aero import AeroDatabase, load_aero_database
 from terminal_sim_ros.core.errors import ConfigError
-from terminal_sim_ros.core.tables import (Table, interp_packed, locate_axes, pack_tables,
-                                          shared_axes)
+from terminal_sim_ros.core.tables import Table, interp_packed, locate_axes, pack_tables, shared_axes
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config' / 'aircraft'
 DEG = math.pi / 180.0

@@ -6,16 +6,10 @@ import math
 from dataclasses import replace
 from functools import lru_cache
 
-import numpy as np
-import pytest
-
-from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.core.aircraft import ModelOptions, load_aircraft
-from terminal_sim_ros.core.simulation import Commands, Simulation
-from terminal_sim_ros.core.trim import trim_on_ground
 from terminal_sim_ros.runner import RunResult, run_scenario
 from terminal_sim_ros.scenario import Scenario, load_scenario
 from terminal_sim_ros.wind.config import ShearProfile, SteadyWind, WindConfig
+
 
 def ground_check(ok: bool, message: str) -> None:
     """Assert a ground-roll requirement."""

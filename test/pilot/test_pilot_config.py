@@ -10,8 +10,8 @@ import pytest
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.config import Section
-from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.errors import ConfigError
+from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.pilot import layout as P
 from terminal_sim_ros.pilot.config import PilotConfig, load_pilot, pack_pilot
 from terminal_sim_ros.runner import make_simulation, pilot_arrays

@@ -10,17 +10,14 @@ so a CI run can never skip them silently. Each pytest-xdist worker gets its own
 from __future__ import annotations
 
 import os
-import signal
 import socket
-import subprocess
-import sys
-import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from terminal_sim_ros.nodes.common import prepare_environment
+
 from ros_graph_helpers import NodeProcess, wait_until  # noqa: F401 (re-exported)
 
 

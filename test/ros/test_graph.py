@@ -14,9 +14,6 @@ autoland and dynamics as separate processes) is shared by the tests of this modu
 
 from __future__ import annotations
 
-import math
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -141,6 +138,7 @@ def test_live_bag_analysis_equals_offline_bag_analysis(live: dict[str, Any], off
 def test_replay_republishes_every_message_in_order(live: dict[str, Any],
                                                    tmp_path: Path) -> None:
     from terminal_sim_ros.bag.reader import read_raw_messages
+
     from ros_graph_helpers import NodeProcess
     src = live['bag_path']
     out = tmp_path / 'replayed'

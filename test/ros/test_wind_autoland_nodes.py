@@ -26,7 +26,6 @@ from typing import Any
 
 import numpy as np
 
-from ros_graph_helpers import NodeProcess, wait_until
 from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.messages import MessageEncoder, Rows, topic_fields
 from terminal_sim_ros.bag.msgdefs import typestore
@@ -35,6 +34,8 @@ from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.nodes.common import qos_profile
 from terminal_sim_ros.runner import RunResult, make_simulation, run_scenario
 from terminal_sim_ros.scenario import load_scenario
+
+from ros_graph_helpers import NodeProcess, wait_until
 
 SCENARIO = 'crosswind_8mps'
 PERIODS = 150                    # 3 s at the 50 Hz control rate

@@ -14,8 +14,15 @@ import pytest
 from terminal_sim_ros import cli
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.study import load_sweep, read_results, run_sweep
-from terminal_sim_ros.study.monte_carlo import COLUMNS, INPUT_COLUMNS, MonteCarloSpec, \
-    expand, sample_case, summarize, wilson_interval
+from terminal_sim_ros.study.monte_carlo import (
+    COLUMNS,
+    INPUT_COLUMNS,
+    MonteCarloSpec,
+    expand,
+    sample_case,
+    summarize,
+    wilson_interval,
+)
 
 pytest.importorskip('distributed')
 pytest.importorskip('pyarrow')
