@@ -29,8 +29,8 @@ from typing import Any
 
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 
-from terminal_sim_ros.bag.reader import read_bag, topic_counts  # noqa: E402
-from terminal_sim_ros.launcher import LaunchOptions, failed_nodes, launch  # noqa: E402
+from terminal_sim_ros.bag.reader import read_bag, topic_counts
+from terminal_sim_ros.launcher import LaunchOptions, failed_nodes, launch
 
 HERE = Path(__file__).resolve().parent
 

@@ -28,14 +28,14 @@ from numba import njit
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from terminal_sim_ros.core.aircraft import ModelOptions, load_aircraft  # noqa: E402
-from terminal_sim_ros.core.integrator import step  # noqa: E402
-from terminal_sim_ros.core.simulation import Simulation  # noqa: E402
-from terminal_sim_ros.core.trim import trim_flight, trim_on_ground  # noqa: E402
-from terminal_sim_ros.runner import run_scenario  # noqa: E402
-from terminal_sim_ros.scenario import load_scenario  # noqa: E402
+from terminal_sim_ros.core.aircraft import ModelOptions, load_aircraft
+from terminal_sim_ros.core.integrator import step
+from terminal_sim_ros.core.simulation import Simulation
+from terminal_sim_ros.core.trim import trim_flight, trim_on_ground
+from terminal_sim_ros.runner import run_scenario
+from terminal_sim_ros.scenario import load_scenario
 
-import jsbsim_peer  # noqa: E402
+import jsbsim_peer
 
 
 @njit(cache=True)

@@ -60,11 +60,11 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from terminal_sim_ros.study import load_sweep, run_sweep  # noqa: E402
-from terminal_sim_ros.study.grid import base_scenario, case_scenario, expand  # noqa: E402
-from terminal_sim_ros.study.runner import local_cluster  # noqa: E402
+from terminal_sim_ros.study import load_sweep, run_sweep
+from terminal_sim_ros.study.grid import base_scenario, case_scenario, expand
+from terminal_sim_ros.study.runner import local_cluster
 
-import jsbsim_peer  # noqa: E402
+import jsbsim_peer
 
 RATE_HZ = 200.0
 APPROACH_SPEED_MPS = 33.0

@@ -58,7 +58,8 @@ import shutil
 import statistics
 import tempfile
 import time
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import jsbsim
 
@@ -509,7 +510,7 @@ def _fly_pilot(fdm: jsbsim.FGFDMExec, rate_hz: float, *, gs_deg: float, v_ref: f
     tuple built below for its fields).
     """
     dt = 1.0 / rate_hz
-    g = lambda p: _node_get(fdm, p)  # noqa: E731
+    g = lambda p: _node_get(fdm, p)  # noqa: E731 - one-letter accessors keep the pilot law short
     s = lambda p: _node_set(fdm, p)  # noqa: E731
     lat, lon = g("position/lat-geod-rad"), g("position/long-gc-rad")
     hdot_n, vt_n, vg_n = g("velocities/h-dot-fps"), g("velocities/vt-fps"), g("velocities/vg-fps")

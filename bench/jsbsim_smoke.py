@@ -17,7 +17,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import jsbsim_peer as jp  # noqa: E402
+import jsbsim_peer as jp
 
 FT = jp.FT
 

@@ -136,7 +136,7 @@ def _cmd_trim(args: argparse.Namespace) -> int:
         print(json.dumps(out, indent=2))
     else:
         for k, v in out.items():
-            unit = ' (deg %.3f)' % math.degrees(v) if k.endswith('_rad') else ''
+            unit = f' (deg {math.degrees(v):.3f})' if k.endswith('_rad') else ''
             print(f'{k:>13}: {v:.6f}{unit}')
     return 0
 

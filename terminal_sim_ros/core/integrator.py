@@ -175,7 +175,7 @@ def _rk4(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, h: float, xo: Arr
     n = x.shape[0]
     # bool(...): a flag of type bool, not a literal, so that one compiled model serves every
     # call (numba compiles a function again for each literal argument value)
-    no_out = bool(False)
+    no_out = bool(False)  # noqa: UP018 - a bool, not a literal (see above)
     if not have_k1:
         derivatives(x, act, env, p, aero, k1, y, want_out)
     for i in range(n):
@@ -252,8 +252,8 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
     e0 = work[8 * n:8 * n + n_ev]
     e1 = work[8 * n + n_ev:8 * n + 2 * n_ev]
     max_events = events.shape[0]
-    yes = bool(True)         # flags of type bool, not literals (see _rk4)
-    no = bool(False)
+    yes = bool(True)  # noqa: UP018 - flags of type bool, not literals (see _rk4)
+    no = bool(False)  # noqa: UP018
 
     advance_actuators(act, cmd, p, dt)
     vz = event_values(x, p, e0)

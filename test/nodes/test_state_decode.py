@@ -22,7 +22,7 @@ import math
 import subprocess
 import sys
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from types import SimpleNamespace
 from typing import Any
 
@@ -53,7 +53,7 @@ class Decoded:
     inputs: list[D.PilotInputs]
 
 
-@lru_cache(maxsize=None)
+@cache
 def offline(name: str, duration_s: float | None = None) -> tuple[RunResult, Simulation]:
     """An offline run and a fresh simulation of its scenario (parameters, trim)."""
     scn = load_scenario(name)
@@ -120,7 +120,7 @@ def decode_rows(rows: Rows, sim: Simulation) -> Decoded:
     return Decoded(stamps, np.array(v_air), inputs)
 
 
-@lru_cache(maxsize=None)
+@cache
 def decoded_history(name: str) -> Decoded:
     result, sim = offline(name)
     return decode_rows(Rows.from_history(result.history), sim)
@@ -265,7 +265,7 @@ def test_stamps_name_the_step_times_of_the_core_clock() -> None:
 
 # --- rejections ------------------------------------------------------------------------------
 def _odom(**changes: float) -> Any:
-    v = lambda x, y, z: SimpleNamespace(x=x, y=y, z=z)  # noqa: E731
+    v = lambda x, y, z: SimpleNamespace(x=x, y=y, z=z)  # noqa: E731 - a vector, in one line
     q = SimpleNamespace(x=0.0, y=0.0, z=0.0, w=1.0)
     for k, val in changes.items():
         setattr(q, k, val)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from functools import lru_cache
+from functools import cache
 
 from terminal_sim_ros.runner import RunResult, run_scenario
 from terminal_sim_ros.scenario import Scenario, load_scenario
@@ -22,19 +22,19 @@ def crosswind(speed_mps: float) -> WindConfig:
                       shear=ShearProfile.uniform())
 
 
-@lru_cache(maxsize=None)
+@cache
 def scenario(name: str) -> Scenario:
     """A shipped scenario, loaded once."""
     return load_scenario(name)
 
 
-@lru_cache(maxsize=None)
+@cache
 def run(name: str) -> RunResult:
     """A shipped scenario, run once per test session."""
     return run_scenario(scenario(name))
 
 
-@lru_cache(maxsize=None)
+@cache
 def run_landing(speed_mps: float, crosswind_mps: float) -> RunResult:
     """The 8 m/s scenario at another approach speed and crosswind (start trimmed in a crab,
     the pilot flies its default wing-low technique)."""
@@ -43,7 +43,7 @@ def run_landing(speed_mps: float, crosswind_mps: float) -> RunResult:
     return run_scenario(replace(base, start=start, wind=crosswind(crosswind_mps)))
 
 
-@lru_cache(maxsize=None)
+@cache
 def run_takeoff(crosswind_mps: float) -> RunResult:
     """The take-off scenario in a steady crosswind from the left."""
     return run_scenario(replace(scenario('takeoff'), wind=crosswind(crosswind_mps)))
