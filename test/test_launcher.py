@@ -54,7 +54,7 @@ def test_every_parameter_file_names_its_node() -> None:
         # every key is a parameter the node declares
         import importlib
         mod = importlib.import_module(f'terminal_sim_ros.nodes.{node}')
-        specs = getattr(mod, 'PARAMETERS', None) or getattr(mod, 'PARAMS')
+        specs = getattr(mod, 'PARAMETERS', None) or mod.PARAMS
         declared = {s.name for s in specs} | {name for name, *_ in getattr(mod, 'LIST_PARAMS',
                                                                               ())}
         if node == 'replay_node':

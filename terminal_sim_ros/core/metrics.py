@@ -97,7 +97,7 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
     base = N_PEAK_LEG * len(h.leg_names)
     clearance = {name: float(h.peaks[base + j]) for j, name in enumerate(h.point_names)}
     clearance_where = {}
-    for j, name in enumerate(h.point_names):
+    for name in h.point_names:
         col = h.point(name, L.YP_CLEARANCE_M)
         k = int(np.argmin(col))
         clearance_where[name] = {'time_s': float(t[k]),

@@ -382,7 +382,7 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
         except NodeConfigError as err:
             print(f'error: {err}', file=sys.stderr)
             build_failed = EXIT_CONFIG
-        except Exception:   # a bug: show the traceback, still free the node before shutdown
+        except Exception:  # noqa: BLE001 - a bug: show the traceback, still free the node
             traceback.print_exc()
             build_failed = 1
         if build_failed:

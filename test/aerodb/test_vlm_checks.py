@@ -33,7 +33,7 @@ from terminal_sim_ros.aerodb.vlm import COEFS, PARAMS, LatticeSolver
 from aerodb_helpers import NAVION_GEOMETRY, elliptic_geometry
 
 DEG = math.pi / 180.0
-I = {c: i for i, c in enumerate(COEFS)}
+I = {c: i for i, c in enumerate(COEFS)}  # noqa: E741 - beside P, the index of each coefficient
 P = {p: i for i, p in enumerate(PARAMS)}
 
 

@@ -43,9 +43,9 @@ class NodeProcess:
         return self.proc.wait()
 
     def output(self) -> str:
-        if self.proc.stdout is None:
+        if self.proc.stdout is None or self.proc.poll() is None:
             return ''
-        return self.proc.stdout.read().decode(errors='replace') if self.proc.poll() is not None else ''
+        return self.proc.stdout.read().decode(errors='replace')
 
 
 def wait_until(pred, timeout_s: float, step_s: float = 0.05) -> bool:

@@ -105,7 +105,7 @@ def test_bag_reads_with_rosbags_and_plain_mcap(live: dict[str, Any], offline: An
         reader = make_reader(f)
         summary = reader.get_summary()
         assert summary is not None and summary.statistics is not None
-        for schema, channel, message in reader.iter_messages():
+        for schema, channel, _message in reader.iter_messages():
             counts[channel.topic] = counts.get(channel.topic, 0) + 1
             assert channel.message_encoding == 'cdr'
             assert schema.encoding == 'ros2msg'

@@ -168,7 +168,7 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
         for k in range(PERIODS):
             t0 = time.perf_counter()
             dyn.publish_set(raw, k)
-            assert dyn.spin_until(lambda: dyn.answered(stamps[k]), 10.0 if k == 0 else 3.0), \
+            assert dyn.spin_until(lambda k=k: dyn.answered(stamps[k]), 10.0 if k == 0 else 3.0), \
                 f'no answer for period {k}: {[sorted(a)[-1:] for a in dyn.answers.values()]}'
             round_trip_s.append(time.perf_counter() - t0)
         for k in range(PERIODS):
@@ -194,7 +194,7 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
         dyn.publish_set(raw, PERIODS + 1)                # the next state is answered
         assert dyn.spin_until(lambda: dyn.answered(stamps[PERIODS + 1]), 3.0)
         for name in ('wind_node', 'autoland_node'):
-            def counted() -> bool:
+            def counted(name: str = name) -> bool:
                 return (dyn.counter(name, 'rejected_inputs') >= 1
                         and dyn.counter(name, 'rejected_aircraft_odom') >= 1
                         and dyn.counter(name, 'incomplete_sets_dropped') >= 1
@@ -246,7 +246,7 @@ def test_external_autopilot_example_answers_each_state_with_its_stamp() -> None:
         assert ok, 'the example did not come up'
         for k in range(rows.n):
             dyn.publish_set(raw, k)
-            assert dyn.spin_until(lambda: stamps[k] in dyn.answers[T.COMMAND], 5.0), k
+            assert dyn.spin_until(lambda k=k: stamps[k] in dyn.answers[T.COMMAND], 5.0), k
         cmds = [dyn.store.deserialize_cdr(dyn.answers[T.COMMAND][s],
                                           'sensor_msgs/msg/JointState') for s in stamps]
         assert all(tuple(c.name) == L.ACTUATOR_NAMES for c in cmds)
