@@ -190,8 +190,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     print(f'sweep {spec.name}: {len(t)} cases, {len(ok)} ok, {len(t) - len(ok)} failed; '
           f'{res.ran} run now, {res.reused} reused ({res.wall_s:.1f} s wall)')
     if len(ok):
-        tip = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]
-        lat = ok.loc[ok['max_lateral_gear_load_n'].idxmax()]
+        # pandas-stubs type idxmin/idxmax as a Hashable, which .loc's overloads do not take
+        tip = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]  # type: ignore[call-overload]
+        lat = ok.loc[ok['max_lateral_gear_load_n'].idxmax()]  # type: ignore[call-overload]
         print(f'worst: min wingtip clearance {tip["min_wingtip_clearance_m"]:.3f} m '
               f'({tip["case_id"]}), max lateral gear load {lat["max_lateral_gear_load_n"]:.0f} '
               f'N ({lat["case_id"]})')

@@ -24,7 +24,7 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
@@ -149,7 +149,7 @@ def _die_with_parent() -> None:
 
 
 def start_node(name: str, params: dict[str, Any], log_dir: Path, echo: bool,
-               env: dict[str, str]) -> NodeRun:
+               env: Mapping[str, str]) -> NodeRun:
     """Start one node process with its output going to ``log_dir/<name>.log``.
 
     Each node runs in its own session (a Ctrl-C at the terminal reaches only the launcher,

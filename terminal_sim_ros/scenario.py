@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -23,6 +24,9 @@ from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.trim import TrimError, TrimResult, trim_flight, trim_on_ground
 from terminal_sim_ros.wind.config import WindConfig, load_wind
 from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind, wind_step
+
+if TYPE_CHECKING:
+    from terminal_sim_ros.pilot.config import PilotConfig
 
 SCHEMA_VERSION = 1
 DEG = math.pi / 180.0
@@ -117,10 +121,10 @@ class Scenario:
     wind: WindConfig
     run: RunSettings
     controls_mode: str = 'fixed'
-    pilot: object | None = None
+    pilot: PilotConfig | None = None
     extra: dict[str, object] = field(default_factory=dict)
 
-    def with_options(self, **changes: object) -> Scenario:
+    def with_options(self, **changes: Any) -> Scenario:
         """A copy with changed model options."""
         return replace(self, options=replace(self.options, **changes))
 
@@ -132,7 +136,7 @@ def _read_options(sec: Section) -> ModelOptions:
         gravity_model=sec.get_str('gravity_model', base.gravity_model,
                                   choices=('constant', 'inverse_square')),
         dt_isa_k=sec.get_float('dt_isa_k', 0.0, min_value=-60.0, max_value=60.0),
-        cg_offset_m=tuple(sec.get_vector('cg_offset_m', 3, [0.0, 0.0, 0.0])),  # type: ignore
+        cg_offset_m=tuple(sec.get_vector('cg_offset_m', 3, [0.0, 0.0, 0.0])),
         mass_scale=sec.get_float('mass_scale', 1.0, min_value=0.5, max_value=1.5),
         contact_substep_s=sec.get_float('contact_substep_s', base.contact_substep_s,
                                         min_value=1e-4, max_value=0.05),

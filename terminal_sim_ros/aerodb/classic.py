@@ -135,7 +135,7 @@ def downwash_reduction_ratio(hb: npt.ArrayLike) -> npt.NDArray[np.float64]:
     return (bp ** 2 + 4.0 * (h_h - h_w) ** 2) / (bp ** 2 + 4.0 * (h_h + h_w) ** 2)
 
 
-def _stall_blend(alpha: npt.NDArray[np.float64], alpha_stall: npt.NDArray[np.float64]
+def _stall_blend(alpha: npt.NDArray[np.float64], alpha_stall: float
                  ) -> npt.NDArray[np.float64]:
     """Weight of the separated-flow branch, a logistic step 1 deg past the stall."""
     return 1.0 / (1.0 + np.exp(-(alpha - alpha_stall - 1.0 * DEG) / (1.0 * DEG)))

@@ -201,9 +201,9 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
         raise AnalysisError('no samples')
     x, y = _col(columns, 'x_rwy_m'), _col(columns, 'y_rwy_m')
     fv, loaded = _loaded(columns, legs)
-    any_loaded = loaded.any(axis=0) if legs else np.zeros(n, dtype=bool)
+    any_loaded: npt.NDArray[np.bool_] = np.any(loaded, axis=0) if legs else np.zeros(n, dtype=bool)
     mains = [k for k, leg in enumerate(legs) if leg in main_legs(legs)]
-    mains_loaded = loaded[mains].any(axis=0) if mains else any_loaded
+    mains_loaded: npt.NDArray[np.bool_] = np.any(loaded[mains], axis=0) if mains else any_loaded
 
     first = {leg: int(np.argmax(loaded[k])) for k, leg in enumerate(legs) if loaded[k].any()}
     gear = {}

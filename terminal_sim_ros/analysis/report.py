@@ -296,8 +296,9 @@ def sweep_worst(table: pd.DataFrame, weight_n: float) -> dict[str, Any] | None:
     ok = table[table['status'] == 'ok']
     if not len(ok):
         return None
-    tip = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]
-    lat = ok.loc[ok['max_lateral_gear_load_n'].idxmax()]
+    # pandas-stubs type idxmin/idxmax as a Hashable, which .loc's overloads do not take
+    tip = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]  # type: ignore[call-overload]
+    lat = ok.loc[ok['max_lateral_gear_load_n'].idxmax()]  # type: ignore[call-overload]
     cond = side_load_condition(weight_n)
     load = float(lat['max_lateral_gear_load_n'])
     return {

@@ -305,8 +305,8 @@ def _read_aero_database(path: str | Path) -> AeroDatabase:
         area_m2=ref.get_float('area_m2', positive=True),
         span_m=ref.get_float('span_m', positive=True),
         chord_m=ref.get_float('chord_m', positive=True),
-        moment_reference_m=tuple(ref.get_vector('moment_reference_m', 3)),  # type: ignore
-        ground_effect_reference_m=tuple(  # type: ignore
+        moment_reference_m=tuple(ref.get_vector('moment_reference_m', 3)),
+        ground_effect_reference_m=tuple(
             ref.get_vector('ground_effect_reference_m', 3, [0.0, 0.0, 0.0])),
         hb_free_air=ref.get_float('hb_free_air', 10.0, positive=True),
         longitudinal_pressure=ref.get_str('longitudinal_pressure', 'blended',

@@ -25,7 +25,7 @@ import os
 import signal
 import sys
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, MutableMapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -54,7 +54,8 @@ class NodeConfigError(Exception):
     """A parameter or data file a node was given is unusable (the message names it)."""
 
 
-def prepare_environment(environ: dict[str, str] | None = None) -> dict[str, str]:
+def prepare_environment(environ: MutableMapping[str, str] | None = None
+                        ) -> MutableMapping[str, str]:
     """Make the ROS environment usable from a plain venv; returns the (modified) mapping.
 
     ``AMENT_PREFIX_PATH`` gains ``sys.prefix`` when the wheels' ``share/ament_index`` lives
@@ -371,7 +372,7 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
         stop['signal'] = signum
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    node = None
+    node: Any = None
     executor = None
     code = EXIT_OK
     try:

@@ -309,7 +309,7 @@ class DynamicsNode(Node, ManagedNode):
             if have < need:
                 missing.append(f'{name} {have}/{need} subscribers')
         if cfg.lockstep:
-            subs = [(T.COMMAND, self.sub_command)]
+            subs: list[tuple[str, Any]] = [(T.COMMAND, self.sub_command)]
             if cfg.use_wind_topic:
                 subs += [(T.WIND, self.sub_wind), (T.WIND_RATE, self.sub_rate)]
             for name, sub in subs:

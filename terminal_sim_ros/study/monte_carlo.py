@@ -296,7 +296,7 @@ def case_scenario(base: Scenario, case: Case) -> Scenario:
         if not math.isnan(tau):
             pilot = replace(pilot, flare=replace(pilot.flare, time_constant_s=tau))
         if not math.isnan(decrab):
-            pilot = replace(pilot, crosswind=replace(pilot.crosswind,  # type: ignore
+            pilot = replace(pilot, crosswind=replace(pilot.crosswind,
                                                      decrab_height_m=decrab))
     scen = replace(base, name=f'{base.name}:{case["case_id"]}', start=start, wind=wind,
                    pilot=pilot)
@@ -357,7 +357,8 @@ def summarize(spec: MonteCarloSpec, table: pd.DataFrame) -> dict[str, Any]:
     lo, hi = wilson_interval(k, n)
     worst: dict[str, Any] | None = None
     if n:
-        rec = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]
+        # pandas-stubs type idxmin as a Hashable, which .loc's overloads do not take
+        rec = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]  # type: ignore[call-overload]
         worst = {c: _json(rec[c]) for c in (*INPUT_COLUMNS, 'min_wingtip_clearance_m',
                                              'touchdown_sink_mps', 'stopped', 'strikes')}
     return {
