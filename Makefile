@@ -41,7 +41,7 @@ demo: $(STAMP)
 	$(VENV)/bin/terminal-sim launch crosswind_8mps --lockstep --record $(DEMO_BAG)
 
 # the package's lint and type checks first (settings in pyproject.toml), then the suite
-LINT_PATHS := terminal_sim_ros test bench examples launch
+LINT_PATHS := terminal_sim_ros test bench examples launch setup.py
 test: $(STAMP)
 	$(VENV)/bin/ruff check $(LINT_PATHS)
 	$(VENV)/bin/mypy

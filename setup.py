@@ -9,6 +9,39 @@ PACKAGE = 'terminal_sim_ros'
 NODES = ('dynamics_node', 'wind_node', 'autoland_node', 'controller_node', 'recorder_node',
          'replay_node')
 
+# every third-party module the package imports, by distribution (test/test_packaging.py
+# checks this against the imports and against requirements.txt); pyarrow is pandas' Parquet
+# engine for the sweep tables, zstandard mcap's codec for the bags' zstd chunks
+INSTALL_REQUIRES = [
+    'numpy>=1.26',
+    'numba>=0.60',
+    'scipy>=1.11',
+    'pyyaml>=6.0',
+    'rosbags>=0.11',
+    'mcap>=1.6',
+    'zstandard>=0.22',
+    'matplotlib>=3.8',
+    'threadpoolctl>=3.0',
+    'dask[distributed]>=2024.1',
+    'pyarrow>=14',
+    'pandas>=2.0',
+]
+# the ROS 2 nodes' rclpy and message packages: a sourced ROS 2 installation provides them, or
+# these wheels do (requirements-ros.txt, the same list); the rest of the package runs without
+EXTRAS_REQUIRE = {
+    'ros': [
+        'ros-rclpy[fastrtps]',
+        'ros-rcl-interfaces',
+        'ros-rosgraph-msgs',
+        'ros-std-msgs',
+        'ros-geometry-msgs',
+        'ros-sensor-msgs',
+        'ros-nav-msgs',
+        'ros-diagnostic-msgs',
+        'ros-std-srvs',
+    ],
+}
+
 setup(
     name=PACKAGE,
     version='0.1.0',
@@ -23,7 +56,8 @@ setup(
         (f'share/{PACKAGE}/config/ros', glob('config/ros/*.yaml')),
         (f'share/{PACKAGE}/launch', glob('launch/*.launch.py')),
     ],
-    install_requires=['numpy', 'numba', 'scipy', 'pyyaml'],
+    install_requires=INSTALL_REQUIRES,
+    extras_require=EXTRAS_REQUIRE,
     zip_safe=False,
     maintainer='terminal_sim_ros maintainers',
     description='Nonlinear terminal-maneuver flight simulator with landing gear and ground '
