@@ -14,8 +14,8 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
-from terminal_sim_ros.nodes.common import ParamSpec, run_node
 from terminal_sim_ros.nodes import controller_node
+from terminal_sim_ros.nodes.common import ParamSpec, run_node
 from terminal_sim_ros.nodes.controller_node import ControllerNode
 
 PARAMS: tuple[ParamSpec, ...] = tuple(p for p in controller_node.PARAMS

@@ -206,4 +206,4 @@ def load_controller(spec: str) -> Controller:
                                   f'{type(err).__name__}: {err}') from None
     if not callable(getattr(obj, 'command', None)):
         raise ControllerSpecError(f'controller {spec!r}: {name} has no command(obs) method')
-    return obj  # type: ignore[no-any-return]
+    return obj

@@ -57,7 +57,7 @@ def period_start(k: int, t: float, dt_ctrl: float, x: Arr, act: Arr, env: Arr, p
     from outside, the wind in ``env``. At ``k == 0`` the wind model is evaluated in any
     case, before ``yk``, from the airspeed of the initial outputs ``y``."""
     nx = x.shape[0]
-    yes = bool(True)     # a bool, not a literal: one compiled model for every caller
+    yes = True     # a bool, not a literal: one compiled model for every caller
     if k == 0:
         wind_step(wparams, wstate, t, x, -x[L.X_P_RWY_M + 2], y[L.Y_AIRSPEED_MPS], 0.0, wout)
         for i in range(L.N_ENV):
@@ -105,7 +105,7 @@ def take_steps(k0: int, n: int, t0: float, dt: float, hold_after_stop_s: float, 
     count is that before it).
     """
     nx = x.shape[0]
-    no = bool(False)
+    no = False
     for k in range(k0, k0 + n):
         t = t0 + k * dt if k > 0 else t0
         hist[k, 0] = t
@@ -131,7 +131,7 @@ def finish_row(k: int, t: float, x: Arr, act: Arr, env: Arr, cmd: Arr, p: Arr,
                aero: AeroArrays, work: Arr, y: Arr, hist: Arr, ycols: IArr) -> None:
     """Step 4: the outputs ``y`` of the last state and row ``k`` of ``hist``."""
     nx = x.shape[0]
-    derivatives(x, act, env, p, aero, work[0:nx], y, bool(True))
+    derivatives(x, act, env, p, aero, work[0:nx], y, True)
     hist[k, 0] = t
     hist[k, 1:1 + nx] = x
     record_outputs(hist, k, nx, act, y, env, cmd, ycols)
@@ -158,7 +158,7 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
     while k < n_steps:
         t = t0 + k * dt if k > 0 else t0
         period_start(k, t, dt_ctrl, x, act, env, p, aero, work, y, yk, wparams, wstate, wout,
-                     bool(True))
+                     True)
         if pilot_on:
             new_mode = pilot_step(pparams, pstate, t, dt_ctrl, x, yk, act, cmd)
             if new_mode != mode and n_modes < mode_events.shape[0]:

@@ -16,8 +16,8 @@ from typing import Any
 
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.scenario import FlightStart, Scenario, load_scenario
-from terminal_sim_ros.study.spec import SweepSpec
 from terminal_sim_ros.session.summary import RunSummary
+from terminal_sim_ros.study.spec import SweepSpec
 from terminal_sim_ros.wind.config import ShearProfile, SteadyWind, WindConfig
 
 INPUT_COLUMNS = ('case_id', 'approach_speed_mps', 'crosswind_mps')

@@ -183,7 +183,7 @@ def test_core_landing_scenarios_run_on_it(db) -> None:
         res = run_scenario(scn)
         td = res.summary.to_dict()['touchdown']
         assert td is not None, name
-        assert max(res.summary.to_dict()['gear'][m]['max_vertical_n'] for m in ('left', 'right')) > 1e3
+        assert max(res.summary.gear[m].max_vertical_n for m in ('left', 'right')) > 1e3
         pitch[name] = td['pitch_deg']
     assert pitch['calm_no_flare'] < pitch['calm_no_flare_no_ground_effect'] - 1.0
 

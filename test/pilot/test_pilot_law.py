@@ -96,7 +96,7 @@ def test_gust_additive_flies_a_faster_approach_in_turbulence() -> None:
     on, off = (run_scenario(_with_gust_additive('turbulent_landing', k)) for k in (1.0, 0.0))
 
     def before_flare(r):  # type: ignore[no-untyped-def]
-        t_flare = next(m['time_s'] for m in r.summary.to_dict()['pilot_modes'] if m['mode'] == 'flare')
+        t_flare = next(m.time_s for m in r.summary.pilot_modes or () if m.mode == 'flare')
         t = r.history.time_s
         sel = (t > t_flare - 8.0) & (t < t_flare)
         v = r.history.y[sel, L.Y_AIRSPEED_MPS]
@@ -139,7 +139,8 @@ def test_flaps_come_up_on_the_rollout_when_asked() -> None:
     kept, retracted = run_scenario(scn), run_scenario(up)
     assert kept.history.act[-1, L.A_FLAP_RAD] > 0.5
     assert retracted.history.act[-1, L.A_FLAP_RAD] == 0.0
-    assert retracted.summary.to_dict()['rollout_distance_m'] < kept.summary.to_dict()['rollout_distance_m']
+    shorter, longer = retracted.summary.rollout_distance_m, kept.summary.rollout_distance_m
+    assert shorter is not None and longer is not None and shorter < longer
 
 
 def test_angle_of_attack_protection_keeps_a_gusty_approach_out_of_the_stall() -> None:
@@ -200,7 +201,7 @@ def test_the_rollout_eases_the_aft_elevator_before_the_nose_wheel_lifts_off() ->
 
     assert 'flare' in after_rollout(off) and off.summary.to_dict()['bounces'] >= 1
     assert after_rollout(on) == ['rollout', 'stopped'] and on.summary.to_dict()['bounces'] == 0
-    t_roll = next(m['time_s'] for m in on.summary.to_dict()['pilot_modes'] if m['mode'] == 'rollout')
+    t_roll = next(m.time_s for m in on.summary.pilot_modes or () if m.mode == 'rollout')
     pitch = np.degrees(on.history.x[on.history.time_s > t_roll, 7])
     assert pitch.max() < 3.0        # the nose-wheel skip after the derotation: 2.3 deg
 
