@@ -20,7 +20,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-# The root types of the topic contract (terminal_sim_ros.bag.topics); their dependencies
+# The root types of the topic contract (terminal_sim_ros.interface.topics); their dependencies
 # are found and added.
 ROOT_TYPES = (
     'rosgraph_msgs/msg/Clock',

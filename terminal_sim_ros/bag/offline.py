@@ -1,9 +1,10 @@
 """The bag of an offline run: what a live graph recording the same run would write.
 
-Same topics, types, frames and QoS as the nodes (:mod:`terminal_sim_ros.bag.topics`), one
-message per topic per control period (the dynamics node publishes the state at the start of
-every period, ``RunResult.control_period_s``; by default every step), stamps,
-log and publish times in simulation time (ns). ``/autoland/mode`` carries the pilot's mode
+Same topics, types, frames and QoS as the nodes (:mod:`terminal_sim_ros.interface.topics`),
+the same field values (:mod:`terminal_sim_ros.interface.codecs`), one message per topic per
+control period (the dynamics node publishes the state at the start of every period,
+``RunResult.control_period_s``; by default every step), stamps, log and publish times in
+simulation time (ns). ``/autoland/mode`` carries the pilot's mode
 changes when a pilot flies. ``/controls/command`` carries the commands in force: the held
 initial commands when the controls are fixed, else the run's recorded commands
 (``History.extra['cmd']``, (n, 8)) when the runner provides them; without them the topic is
@@ -20,10 +21,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from terminal_sim_ros.bag import topics as T
-from terminal_sim_ros.bag.messages import MessageEncoder, Rows, string_message, topic_fields
+from terminal_sim_ros.bag.messages import MessageEncoder, string_message
 from terminal_sim_ros.bag.writer import DEFAULT_CHUNK_SIZE, BagWriter
-from terminal_sim_ros.nodes.conversions import stamp_ns
+from terminal_sim_ros.interface import topics as T
+from terminal_sim_ros.interface.codecs import Rows, topic_fields
+from terminal_sim_ros.interface.stamps import stamp_ns
 
 if TYPE_CHECKING:
     from terminal_sim_ros.runner import RunResult

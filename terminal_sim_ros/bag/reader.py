@@ -8,14 +8,16 @@ file was cut) cannot be opened by ``AnyReader``; it is then scanned record by re
 read up to its last complete chunk, decoded the same way, and marked ``complete=False``.
 
 :func:`history_columns` turns the simulator's topics back into the core's frames and the
-column names of :meth:`terminal_sim_ros.core.simulation.History.columns`, so the analysis
-treats recorded and offline runs alike.
+columns of :meth:`terminal_sim_ros.core.simulation.History.columns` (names and units of
+:mod:`terminal_sim_ros.interface.columns`, values decoded by
+:mod:`terminal_sim_ros.interface.codecs`), so the analysis treats recorded and offline runs
+alike.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -24,11 +26,20 @@ import numpy as np
 import numpy.typing as npt
 import yaml
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.cdr import FixedLayout
 from terminal_sim_ros.bag.errors import BagError
-from terminal_sim_ros.core.frames import air_angles
-from terminal_sim_ros.nodes import conversions as C
+from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.interface import codecs as K
+from terminal_sim_ros.interface import frames as F
+from terminal_sim_ros.interface import stamps as S
+from terminal_sim_ros.interface import topics as T
+from terminal_sim_ros.interface.columns import (
+    STATE_COLUMNS,
+    actuator_column,
+    bag_column_specs,
+    tire_force_column,
+)
+from terminal_sim_ros.interface.errors import DecodeError
 
 if TYPE_CHECKING:
     from rosbags.typesys.store import Typestore
@@ -73,15 +84,14 @@ class TopicData:
     @property
     def time_s(self) -> npt.NDArray[np.float64]:
         """Log times in s."""
-        return C.time_s(self.log_time_ns)
+        return S.time_s(self.log_time_ns)
 
     @property
     def stamp_ns(self) -> IArr | None:
         """Header (or /clock) stamps in ns, where the type has one."""
         for prefix in ('header.stamp', 'clock'):
             if f'{prefix}.sec' in self.fields:
-                return C.ns_from_sec_nanosec(self.fields[f'{prefix}.sec'],
-                                             self.fields[f'{prefix}.nanosec'])
+                return K.stamps_of(self.fields, prefix)
         return None
 
     def vector(self, prefix: str) -> npt.NDArray[np.float64]:
@@ -464,13 +474,15 @@ def _decode_slow(store: Typestore, topic: str, msgtype: str, t: IArr,
 
 
 # --- back to the core's frames -----------------------------------------------------------------
-def joint_columns(data: TopicData, field_name: str = 'position') -> dict[str, npt.NDArray[Any]]:
-    """A JointState field as one column per joint name (names of the first message)."""
-    names = data.strings.get('name', ((),))[0] if len(data) else ()
+def _joint_names(data: TopicData) -> tuple[str, ...]:
+    return tuple(data.strings.get('name', ((),))[0]) if len(data) else ()
+
+
+def _fixed(data: TopicData, field_name: str) -> npt.NDArray[Any]:
     values = data.fields.get(field_name)
     if values is None or values.dtype == object:
         raise BagError(f'{data.name}: {field_name} does not have one length in every message')
-    return {n: values[:, k] for k, n in enumerate(names)}
+    return values
 
 
 def history_columns(bag: BagData, leg_names: Iterable[str] | None = None,
@@ -484,19 +496,13 @@ def history_columns(bag: BagData, leg_names: Iterable[str] | None = None,
     bag cut off between two topics of one instant loses that instant. Legs and points
     default to those found in the bag.
 
-    Extra columns (not in History.columns()): ``<leg>_force_{x,y,z}_body_n`` and
-    ``<leg>_moment_{x,y,z}_body_nm`` (the tire force and its moment about the CG, FRD),
-    ``q{x,y,z,w}_runway`` (the ROS quaternion), ``{u,v,w}_air_body_mps``,
-    ``f{x,y,z}_flu_mps2`` (specific force), ``<leg>_loaded`` (1 while the normal force is
-    positive; the core's ``contact``, a positive tire deflection, can hold briefly without
-    load);
-    ``alpha_rad``, ``beta_rad`` come from the air-relative velocity (core.frames).
+    The columns, their units and their order are those of
+    :func:`terminal_sim_ros.interface.columns.bag_column_specs` (the columns of a topic
+    that is missing are left out); the values are decoded by
+    :mod:`terminal_sim_ros.interface.codecs`, the functions the nodes decode with.
     """
-    legs = list(leg_names) if leg_names is not None else sorted(
-        t.split('/')[2] for t in bag.topics if t.startswith('/gear/') and t.endswith('/wrench'))
-    prefix = '/aircraft/clearance/'
-    points = list(point_names) if point_names is not None else sorted(
-        t[len(prefix):] for t in bag.topics if t.startswith(prefix))
+    legs = tuple(leg_names) if leg_names is not None else T.legs_in(bag.topics)
+    points = tuple(point_names) if point_names is not None else T.points_in(bag.topics)
     names = [T.ODOM, T.AIRSPEED, T.ACCEL, T.SURFACES, T.STRUTS, T.WIND]
     names += [T.wrench_topic(leg) for leg in legs] + [T.clearance_topic(p) for p in points]
     used = {n: bag[n] for n in names if n in bag and len(bag[n])}
@@ -518,71 +524,70 @@ def history_columns(bag: BagData, leg_names: Iterable[str] | None = None,
                          {f: v[k] for f, v in d.fields.items()},
                          {f: tuple(v[i] for i in k) for f, v in d.strings.items()})
 
+    def put(names: Iterable[str], values: npt.NDArray[Any]) -> None:
+        for k, name in enumerate(names):
+            cols[name] = values[:, k]
+
     odom = take(T.ODOM)
     assert odom is not None
-    cols: dict[str, npt.NDArray[Any]] = {'time_s': C.time_s(common)}
-    p = C.rwy_from_runway(odom.vector('pose.pose.position'))
-    q = np.stack([odom[f'pose.pose.orientation.{a}'] for a in 'xyzw'], axis=-1)
-    phi, theta, psi = C.euler_rwy_from_quaternion(q)
-    v = C.frd_from_flu(odom.vector('twist.twist.linear'))
-    w = C.frd_from_flu(odom.vector('twist.twist.angular'))
-    for k, a in enumerate('xyz'):
-        cols[f'{a}_rwy_m'] = p[:, k]
-    for k, a in enumerate('uvw'):
-        cols[f'{a}_body_mps'] = v[:, k]
-    cols |= {'phi_rad': phi, 'theta_rad': theta, 'psi_rad': psi}
-    for k, a in enumerate('pqr'):
-        cols[f'{a}_body_radps'] = w[:, k]
-    for k, a in enumerate('xyzw'):
-        cols[f'q{a}_runway'] = q[:, k]
-    r_runway_from_base = C.dcm_from_quaternion(q / np.linalg.norm(q, axis=1, keepdims=True))
-    v_rwy = C.rwy_from_runway(np.einsum('nij,nj->ni', r_runway_from_base, C.flu_from_frd(v)))
-    for k, a in enumerate('xyz'):
-        cols[f'v{a}_rwy_mps'] = v_rwy[:, k]
+    cols: dict[str, npt.NDArray[Any]] = {'time_s': S.time_s(common)}
+    x = K.rigid_state(odom.fields)
+    put(STATE_COLUMNS, x)
+    q = K.orientation(odom.fields)
+    put([f'q{a}_runway' for a in 'xyzw'], q)
+    v_rwy = F.rwy_from_runway(F.runway_vector_from_base_link(
+        q, F.flu_from_frd(x[:, L.X_V_BODY_MPS:L.X_V_BODY_MPS + 3])))
+    put([f'v{a}_rwy_mps' for a in 'xyz'], v_rwy)
     cols['ground_speed_mps'] = np.hypot(v_rwy[:, 0], v_rwy[:, 1])
-    cols['height_cg_m'] = -p[:, 2]
+    cols['height_cg_m'] = -x[:, L.X_P_RWY_M + 2]
     if (surf := take(T.SURFACES)) is not None:
-        units = {'throttle': '', 'brake_left': '', 'brake_right': ''}
-        for name, col in joint_columns(surf).items():
-            cols[f'{name}{units.get(name, "_rad")}'] = col
+        put([actuator_column(n) for n in L.ACTUATOR_NAMES],
+            _decoded(surf, lambda: K.joint_values(surf.name, _joint_names(surf),
+                                                  _fixed(surf, 'position'),
+                                                  L.ACTUATOR_NAMES)))
     if (air := take(T.AIRSPEED)) is not None:
-        va = C.frd_from_flu(air.vector('vector'))
-        cols['airspeed_mps'] = np.linalg.norm(va, axis=1)
-        angles = np.array([air_angles(*row) for row in va]).reshape(-1, 3)
-        cols['alpha_rad'] = angles[:, 1]
-        cols['beta_rad'] = angles[:, 2]
-        for k, ax in enumerate('uvw'):
-            cols[f'{ax}_air_body_mps'] = va[:, k]
+        va = K.air_velocity_body(air.fields)
+        cols['airspeed_mps'], cols['alpha_rad'], cols['beta_rad'] = K.air_angles(va)
+        put([f'{a}_air_body_mps' for a in 'uvw'], va)
     if (acc := take(T.ACCEL)) is not None:
-        f = acc.vector('accel.linear')
-        nb = C.load_factor_body(f)
-        for k, ax in enumerate('xyz'):
-            cols[f'n{ax}_body'] = nb[:, k]
-            cols[f'f{ax}_flu_mps2'] = f[:, k]
-    if (struts := take(T.STRUTS)) is not None:
-        for src, dst in (('position', 'stroke_m'), ('velocity', 'stroke_rate_mps'),
-                         ('effort', 'strut_force_n')):
-            for leg, col in joint_columns(struts, src).items():
-                cols[f'{leg}_{dst}'] = col
+        put([f'n{a}_body' for a in 'xyz'], K.accel_body(acc.fields)[:, 0:3])
+        put([f'f{a}_flu_mps2' for a in 'xyz'], acc.vector('accel.linear'))
+    struts = take(T.STRUTS)
+    strut = None
+    if struts is not None:
+        found = tuple(n for n in legs if n in _joint_names(struts))
+        strut = _decoded(struts, lambda: K.strut_values(
+            _joint_names(struts), {f: _fixed(struts, f) for f in ('position', 'velocity',
+                                                                 'effort')}, found))
+        for i, leg in enumerate(found):
+            put([f'{leg}_stroke_m', f'{leg}_stroke_rate_mps', f'{leg}_strut_force_n'],
+                strut[:, i, :])
     for leg in legs:
         if (wr := take(T.wrench_topic(leg))) is None:
             continue
-        f = C.frd_from_flu(wr.vector('wrench.force'))
-        m = C.frd_from_flu(wr.vector('wrench.torque'))
-        for k, ax in enumerate('xyz'):
-            cols[f'{leg}_force_{ax}_body_n'] = f[:, k]
-            cols[f'{leg}_moment_{ax}_body_nm'] = m[:, k]
-        vertical = np.einsum('nij,nj->ni', r_runway_from_base, wr.vector('wrench.force'))[:, 2]
+        f = K.tire_force_body(wr.fields)
+        put([tire_force_column(leg, a) for a in 'xyz'], f)
+        put([f'{leg}_moment_{a}_body_nm' for a in 'xyz'], K.tire_moment_body(wr.fields))
+        vertical = F.runway_vector_from_base_link(q, F.flu_from_frd(f))[:, 2]
         cols[f'{leg}_force_vertical_n'] = vertical
         cols[f'{leg}_loaded'] = (vertical > 0.0).astype(np.float64)
+        if f'{leg}_strut_force_n' in cols:
+            cols[f'{leg}_contact'] = K.contact(f, cols[f'{leg}_strut_force_n']).astype(
+                np.float64)
     for pt in points:
         if (r := take(T.clearance_topic(pt))) is not None:
-            cols[f'{pt}_clearance_m'] = r['range'].astype(np.float64)
+            cols[f'{pt}_clearance_m'] = K.clearance(r.fields)
     if (wd := take(T.WIND)) is not None:
-        wv = C.rwy_from_runway(wd.vector('vector'))
-        for k, ax in enumerate('xyz'):
-            cols[f'wind_{ax}_rwy_mps'] = wv[:, k]
-    return cols
+        put([f'wind_{a}_rwy_mps' for a in 'xyz'], K.wind_rwy(wd.fields))
+    return {c.name: cols[c.name] for c in bag_column_specs(legs, points) if c.name in cols}
+
+
+def _decoded(data: TopicData, decode: Callable[[], npt.NDArray[Any]]) -> npt.NDArray[Any]:
+    """``decode()``, its DecodeError as the bag's error naming the topic."""
+    try:
+        return decode()
+    except DecodeError as err:
+        raise BagError(f'{data.name}: {err}') from None
 
 
 def topic_counts(bag: BagData) -> Mapping[str, int]:

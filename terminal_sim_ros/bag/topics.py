@@ -1,126 +1,43 @@
-"""The topic contract: names, standard message types, frames and offered QoS.
-
-The live nodes publish these topics and the offline runner writes them into bags, so both
-import them from here. Names are absolute (what rosbag2 records for nodes in the root
-namespace); :func:`absolute` accepts the relative form (``aircraft/odom``) too.
-"""
+"""The topic contract under its former module name (:mod:`terminal_sim_ros.interface.topics`
+holds it; this module only re-exports it)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from enum import Enum
+from terminal_sim_ros.interface.topics import (
+    ACCEL,
+    AIRSPEED,
+    CLEARANCE_PREFIX,
+    CLOCK,
+    COMMAND,
+    DIAGNOSTICS,
+    GLOBAL_TOPICS,
+    INFINITE_NSEC,
+    INFINITE_SEC,
+    LATCHED_QOS,
+    MODE,
+    ODOM,
+    SENSOR_QOS,
+    STRUTS,
+    SURFACES,
+    WIND,
+    WIND_RATE,
+    WRENCH_PREFIX,
+    WRENCH_SUFFIX,
+    Durability,
+    Qos,
+    Reliability,
+    TopicSpec,
+    absolute,
+    clearance_topic,
+    contract,
+    legs_in,
+    points_in,
+    relative,
+    wrench_topic,
+)
 
-from terminal_sim_ros.nodes.conversions import FRAME_BASE_LINK, FRAME_RUNWAY
-
-# sec/nsec of an infinite duration, as rosbag2 writes it (rmw's RMW_DURATION_INFINITE)
-INFINITE_SEC = 9223372036
-INFINITE_NSEC = 854775807
-
-
-class Reliability(Enum):
-    """QoS reliability (rosbag2 v9 strings)."""
-
-    RELIABLE = 'reliable'
-    BEST_EFFORT = 'best_effort'
-
-
-class Durability(Enum):
-    """QoS durability (rosbag2 v9 strings)."""
-
-    VOLATILE = 'volatile'
-    TRANSIENT_LOCAL = 'transient_local'
-
-
-@dataclass(frozen=True, slots=True)
-class Qos:
-    """An offered QoS profile.
-
-    History keep_last with ``depth``; deadline, lifespan and liveliness lease infinite,
-    liveliness automatic.
-    """
-
-    depth: int = 100
-    reliability: Reliability = Reliability.RELIABLE
-    durability: Durability = Durability.VOLATILE
-
-    def as_dict(self) -> dict[str, object]:
-        """The mapping rosbag2 (metadata version 9) writes for one profile."""
-        inf = {'sec': INFINITE_SEC, 'nsec': INFINITE_NSEC}
-        return {'history': 'keep_last', 'depth': self.depth,
-                'reliability': self.reliability.value, 'durability': self.durability.value,
-                'deadline': dict(inf), 'lifespan': dict(inf), 'liveliness': 'automatic',
-                'liveliness_lease_duration': dict(inf),
-                'avoid_ros_namespace_conventions': False}
-
-
-SENSOR_QOS = Qos()                                     # reliable, keep_last 100, volatile
-LATCHED_QOS = Qos(durability=Durability.TRANSIENT_LOCAL)   # late joiners get the modes
-
-
-@dataclass(frozen=True, slots=True)
-class TopicSpec:
-    """One topic of the contract."""
-
-    name: str              # absolute, e.g. /aircraft/odom
-    msgtype: str           # pkg/msg/Type
-    frame_id: str          # header frame ('' where the type has no header or frame)
-    publisher: str         # the node that publishes it
-    qos: Qos = SENSOR_QOS
-
-
-CLOCK = '/clock'
-ODOM = '/aircraft/odom'
-AIRSPEED = '/aircraft/airspeed'
-ACCEL = '/aircraft/accel'
-SURFACES = '/aircraft/surfaces'
-STRUTS = '/gear/struts'
-WIND = '/wind/velocity'
-WIND_RATE = '/wind/angular_rate'
-COMMAND = '/controls/command'
-MODE = '/autoland/mode'
-
-
-def wrench_topic(leg: str) -> str:
-    """Ground force on one tire."""
-    return f'/gear/{leg}/wrench'
-
-
-def clearance_topic(point: str) -> str:
-    """Height of one structure point above the runway."""
-    return f'/aircraft/clearance/{point}'
-
-
-def absolute(name: str) -> str:
-    """A topic name with its leading slash."""
-    return name if name.startswith('/') else f'/{name}'
-
-
-def contract(leg_names: tuple[str, ...], point_names: tuple[str, ...], *,
-             command: bool = True, mode: bool = False) -> tuple[TopicSpec, ...]:
-    """The topics of one airplane, in publication order within a tick.
-
-    Args:
-        leg_names: gear legs (one wrench topic each, and the names of ``/gear/struts``).
-        point_names: structure points (one clearance topic each).
-        command: include ``/controls/command`` (someone publishes commands).
-        mode: include ``/autoland/mode`` (a pilot flies).
-    """
-    specs = [
-        TopicSpec(CLOCK, 'rosgraph_msgs/msg/Clock', '', 'dynamics'),
-        TopicSpec(ODOM, 'nav_msgs/msg/Odometry', FRAME_RUNWAY, 'dynamics'),
-        TopicSpec(AIRSPEED, 'geometry_msgs/msg/Vector3Stamped', FRAME_BASE_LINK, 'dynamics'),
-        TopicSpec(ACCEL, 'geometry_msgs/msg/AccelStamped', FRAME_BASE_LINK, 'dynamics'),
-        TopicSpec(SURFACES, 'sensor_msgs/msg/JointState', '', 'dynamics'),
-        TopicSpec(STRUTS, 'sensor_msgs/msg/JointState', '', 'dynamics'),
-    ]
-    specs += [TopicSpec(wrench_topic(leg), 'geometry_msgs/msg/WrenchStamped', FRAME_BASE_LINK,
-                        'dynamics') for leg in leg_names]
-    specs += [TopicSpec(clearance_topic(p), 'sensor_msgs/msg/Range', FRAME_BASE_LINK,
-                        'dynamics') for p in point_names]
-    specs.append(TopicSpec(WIND, 'geometry_msgs/msg/Vector3Stamped', FRAME_RUNWAY, 'wind'))
-    specs.append(TopicSpec(WIND_RATE, 'geometry_msgs/msg/Vector3Stamped', FRAME_RUNWAY, 'wind'))
-    if command:
-        specs.append(TopicSpec(COMMAND, 'sensor_msgs/msg/JointState', '', 'autoland'))
-    if mode:
-        specs.append(TopicSpec(MODE, 'std_msgs/msg/String', '', 'autoland', LATCHED_QOS))
-    return tuple(specs)
+__all__ = ['ACCEL', 'AIRSPEED', 'CLEARANCE_PREFIX', 'CLOCK', 'COMMAND', 'DIAGNOSTICS',
+           'GLOBAL_TOPICS', 'INFINITE_NSEC', 'INFINITE_SEC', 'LATCHED_QOS', 'MODE', 'ODOM',
+           'SENSOR_QOS', 'STRUTS', 'SURFACES', 'WIND', 'WIND_RATE', 'WRENCH_PREFIX',
+           'WRENCH_SUFFIX', 'Durability', 'Qos', 'Reliability', 'TopicSpec', 'absolute',
+           'clearance_topic', 'contract', 'legs_in', 'points_in', 'relative', 'wrench_topic']

@@ -28,7 +28,7 @@ import yaml
 
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.msgdefs import full_msgdef, type_hash
-from terminal_sim_ros.bag.topics import SENSOR_QOS, Qos, absolute
+from terminal_sim_ros.interface.topics import SENSOR_QOS, Qos, absolute
 
 BAG_VERSION = 9
 ROS_DISTRO = 'kilted'

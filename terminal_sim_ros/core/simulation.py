@@ -26,6 +26,7 @@ from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions, pack_params, 
 from terminal_sim_ros.core.errors import NumericalError
 from terminal_sim_ros.core.integrator import N_PEAK_LEG, N_PEAK_POINT, step
 from terminal_sim_ros.core.model import derivatives
+from terminal_sim_ros.interface.columns import history_columns
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -183,47 +184,10 @@ class History:
         return self.output(L.Y_LEG0 + L.NY_LEG * i + field_index)
 
     def columns(self) -> dict[str, Arr]:
-        """Every recorded variable as a named column (names carry frame and unit)."""
-        cols: dict[str, Arr] = {'time_s': self.time_s}
-        state_names = ['x_rwy_m', 'y_rwy_m', 'z_rwy_m', 'u_body_mps', 'v_body_mps',
-                       'w_body_mps', 'phi_rad', 'theta_rad', 'psi_rad', 'p_body_radps',
-                       'q_body_radps', 'r_body_radps']
-        for k, n in enumerate(state_names):
-            cols[n] = self.x[:, k]
-        units = {'elevator': 'rad', 'aileron': 'rad', 'rudder': 'rad', 'flap': 'rad',
-                 'throttle': '1', 'nose_wheel_steering': 'rad', 'brake_left': '1',
-                 'brake_right': '1'}
-        for k, n in enumerate(L.ACTUATOR_NAMES):
-            cols[f'{n}_{units[n]}'.replace('_1', '')] = self.act[:, k]
-        scalar_out = [('alpha_rad', L.Y_ALPHA_RAD), ('beta_rad', L.Y_BETA_RAD),
-                      ('airspeed_mps', L.Y_AIRSPEED_MPS), ('qbar_pa', L.Y_QBAR_PA),
-                      ('mach', L.Y_MACH), ('hb', L.Y_HB), ('height_cg_m', L.Y_HEIGHT_CG_M),
-                      ('nx_body', L.Y_LOAD_FACTOR), ('ny_body', L.Y_LOAD_FACTOR + 1),
-                      ('nz_body', L.Y_LOAD_FACTOR + 2), ('vx_rwy_mps', L.Y_V_RWY_MPS),
-                      ('vy_rwy_mps', L.Y_V_RWY_MPS + 1), ('vz_rwy_mps', L.Y_V_RWY_MPS + 2),
-                      ('ground_speed_mps', L.Y_GROUND_SPEED_MPS), ('thrust_n', L.Y_THRUST_N),
-                      ('alphadot_radps', L.Y_ALPHADOT_RADPS)]
-        for n, k in scalar_out:
-            cols[n] = self.y[:, k]
-        for ax, k in (('x', 0), ('y', 1), ('z', 2)):
-            cols[f'force_aero_{ax}_body_n'] = self.y[:, L.Y_FORCE_AERO_BODY_N + k]
-            cols[f'force_gear_{ax}_body_n'] = self.y[:, L.Y_FORCE_GEAR_BODY_N + k]
-        for ax, k in (('l', 0), ('m', 1), ('n', 2)):
-            cols[f'moment_aero_{ax}_body_nm'] = self.y[:, L.Y_MOMENT_AERO_BODY_NM + k]
-        leg_fields = [('stroke_m', L.YL_STROKE_M), ('stroke_rate_mps', L.YL_STROKE_RATE_MPS),
-                      ('strut_force_n', L.YL_STRUT_FORCE_N),
-                      ('tire_deflection_m', L.YL_TIRE_DEFLECTION_M),
-                      ('force_vertical_n', L.YL_FORCE_VERTICAL_N),
-                      ('force_longitudinal_n', L.YL_FORCE_LONG_N),
-                      ('force_lateral_n', L.YL_FORCE_LAT_N), ('contact', L.YL_CONTACT)]
-        for name in self.leg_names:
-            for f, k in leg_fields:
-                cols[f'{name}_{f}'] = self.leg(name, k)
-        for name in self.point_names:
-            cols[f'{name}_clearance_m'] = self.point(name, L.YP_CLEARANCE_M)
-        for ax, k in (('x', 0), ('y', 1), ('z', 2)):
-            cols[f'wind_{ax}_rwy_mps'] = self.env[:, k]
-        return cols
+        """Every recorded variable as a named column (names carry frame and unit): the
+        columns of :func:`terminal_sim_ros.interface.columns.history_column_specs`, in its
+        order, with its units."""
+        return history_columns(self)
 
     def to_pandas(self) -> pd.DataFrame:
         """The history as a table: one row per step, the columns of :meth:`columns` (those

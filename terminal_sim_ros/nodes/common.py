@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from terminal_sim_ros.bag import topics as T
+from terminal_sim_ros.interface import topics as T
 
 if TYPE_CHECKING:
     from rclpy.node import Node

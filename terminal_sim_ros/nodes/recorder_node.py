@@ -29,7 +29,7 @@ Beyond rosbag2:
 
 - ``contract_scenario``: subscribing on discovery misses the start of a topic (the first
   messages are published before the recorder sees the publisher). Given a scenario name, the
-  recorder subscribes up front to every topic of :func:`terminal_sim_ros.bag.topics.contract`
+  recorder subscribes up front to every topic of :func:`terminal_sim_ros.interface.topics.contract`
   for that airplane, with the known types and contract QoS, before any publisher exists; the
   dynamics node, which waits for matched subscribers, then loses nothing. Each topic's
   channel is created when its first publisher is seen or its first message arrives, with
@@ -71,9 +71,9 @@ from typing import TYPE_CHECKING, Any
 
 from rclpy.node import Node
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.writer import DEFAULT_CHUNK_SIZE, BagWriter, check_output_path
+from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.nodes.common import (
     EXIT_OK,
     Diagnostics,

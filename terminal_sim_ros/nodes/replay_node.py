@@ -52,9 +52,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from rclpy.node import Node
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.reader import RawBag, RawChannel, read_raw_messages
+from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.nodes.common import (
     EXIT_FAILED,
     EXIT_OK,

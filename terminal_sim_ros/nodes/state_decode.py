@@ -1,36 +1,17 @@
-"""What the core's pilot and wind models read, rebuilt from the messages of one instant.
+"""The lockstep protocol of the wind and autoland nodes, and the decoders they read with.
 
-The dynamics node publishes the state of every control period as standard messages
-(:mod:`terminal_sim_ros.bag.messages` says what each topic carries); the wind and autoland
-nodes turn them back into the arrays the compiled models take, so that
+The dynamics node publishes the state of every control period as standard messages; the
+wind and autoland nodes turn them back into the arrays the compiled models take, so that
 ``wind_step(..., x, -x[2], y[AIRSPEED], dt, ...)`` and ``pilot_step(..., t, dt, x, y, act,
-cmd)`` (:func:`terminal_sim_ros.runner.run_loop`) see the numbers the offline loop sees. No
-rclpy here: every decoder reads its message by attribute (``msg.pose.pose.position.x``), so
-rclpy messages and rosbags' deserialized ones work alike, and the tests run without DDS.
+cmd)`` (:func:`terminal_sim_ros.runner.run_loop`) see the numbers the offline loop sees.
+The decoders are those of :mod:`terminal_sim_ros.interface.codecs` (re-exported here, as
+are the stamps of :mod:`terminal_sim_ros.interface.stamps`), the ones the bag reader uses.
 
-What is rebuilt, and how (formulas as in :func:`terminal_sim_ros.core.model.derivatives`):
-
-- the rigid state ``x[0:12]``: position, ground velocity, 3-2-1 angles and body rates from
-  ``/aircraft/odom`` (frames flipped by :mod:`terminal_sim_ros.nodes.conversions`);
-- air data from the air-relative velocity of ``/aircraft/airspeed``: airspeed
-  ``V = sqrt(u^2 + w^2 + v^2)``, ``alpha = atan2(w, u)``, ``beta = asin(v / V)``,
-  ``qbar = rho V^2 / 2`` and Mach with the 1976 atmosphere at the CG height of the odometry
-  (runway elevation and ISA offset from the packed model parameters);
-- the load factor and angular acceleration from ``/aircraft/accel``;
-- actuator positions from ``/aircraft/surfaces`` (by joint name);
-- per leg stroke, stroke rate and strut force from ``/gear/struts``, the ground force on
-  the tire from ``/gear/<leg>/wrench``, and the contact flag (see :func:`leg_contact`).
-
-Output entries that no message carries stay NaN, so nothing reads a silent zero. Every
-decoder raises :class:`DecodeError` on a non-finite number, a wrong frame or a missing joint
-name; the nodes count those as rejected inputs.
-
-The second half of the module is the bookkeeping of the lockstep protocol, also ROS-free:
+This module holds the bookkeeping of the lockstep protocol, ROS-free:
 :class:`StampCollector` gathers the messages of one stamp until the set is complete and
 recognises stale, repeated and reset stamps; :class:`Responder` is the protocol side of a
 node that answers every complete set (rejections, the wait for subscribers before the first
-answer, repeats, resets, counters and compute times for ``/diagnostics``);
-:func:`sim_time_s` gives the simulation time a stamp names.
+answer, repeats, resets, counters and compute times for ``/diagnostics``).
 """
 
 from __future__ import annotations
@@ -39,277 +20,41 @@ import time
 from collections import deque
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Generic, TypeVar
+from typing import Generic, TypeVar
 
 import numpy as np
-import numpy.typing as npt
 
-from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.core.atmosphere import isa
-from terminal_sim_ros.core.frames import air_velocity
-from terminal_sim_ros.core.model import air_data as model_air_data
-from terminal_sim_ros.nodes import conversions as C
+from terminal_sim_ros.interface.codecs import (
+    PilotInputs,
+    StateDecoder,
+    air_data,
+    decode_accel,
+    decode_airspeed,
+    decode_odom,
+    decode_struts,
+    decode_surfaces,
+    decode_wrench,
+    leg_contact,
+    wind_inputs,
+    wind_vectors,
+)
+from terminal_sim_ros.interface.errors import DecodeError
+from terminal_sim_ros.interface.stamps import (
+    NS_PER_S,
+    header_stamp_ns,
+    sim_time_s,
+    step_index,
+    time_step_s,
+)
 
-Arr = npt.NDArray[np.float64]
+__all__ = ['NS_PER_S', 'ComputeTimes', 'DecodeError', 'Offer', 'PilotInputs', 'Responder',
+           'StampCollector', 'StateDecoder', 'air_data', 'decode_accel', 'decode_airspeed',
+           'decode_odom', 'decode_struts', 'decode_surfaces', 'decode_wrench',
+           'header_stamp_ns', 'leg_contact', 'sim_time_s', 'step_index', 'time_step_s',
+           'wind_inputs', 'wind_vectors']
+
 V = TypeVar('V')
 A = TypeVar('A')
-
-NS_PER_S = 1_000_000_000
-
-
-class DecodeError(ValueError):
-    """A message cannot be used: a non-finite number, a wrong frame, a missing name."""
-
-
-# --- time ---------------------------------------------------------------------------------
-def header_stamp_ns(header: Any) -> int:
-    """The stamp of a std_msgs/Header (or any object with ``stamp.sec/nanosec``) in ns."""
-    return int(header.stamp.sec) * NS_PER_S + int(header.stamp.nanosec)
-
-
-def step_index(stamp_ns: int, dt_s: float) -> int | None:
-    """The step ``k`` whose time ``k dt_s``, rounded to ns, is ``stamp_ns``; else ``None``."""
-    k = int(round(stamp_ns * 1e-9 / dt_s))
-    if k >= 0 and int(C.stamp_ns(k * dt_s)) == stamp_ns:
-        return k
-    return None
-
-
-def sim_time_s(stamp_ns: int, dt_s: float) -> float:
-    """The simulation time a stamp names, as the core's clock holds it.
-
-    The offline loop's clock is ``t = k dt`` (runner.run_loop) and a stamp is that time
-    rounded to the nanosecond. The pilot compares time differences with thresholds (e.g. one
-    second after touchdown), so the same float matters: a stamp on the step grid gives
-    ``k dt``; any other stamp its value in seconds.
-    """
-    k = step_index(stamp_ns, dt_s)
-    return k * dt_s if k is not None else stamp_ns * 1e-9
-
-
-def time_step_s(stamp_ns: int, previous_ns: int, dt_s: float) -> float:
-    """Time between two stamps as the offline loop computes it (``n dt`` on the grid)."""
-    k = step_index(stamp_ns, dt_s)
-    k0 = step_index(previous_ns, dt_s)
-    if k is not None and k0 is not None:
-        return dt_s * (k - k0)
-    return (stamp_ns - previous_ns) * 1e-9
-
-
-# --- per-message decoders -----------------------------------------------------------------
-def _finite(topic: str, values: Arr) -> Arr:
-    if not np.all(np.isfinite(values)):
-        raise DecodeError(f'{topic}: a field is not finite ({values.tolist()})')
-    return values
-
-
-def _frame(topic: str, got: str, want: str) -> None:
-    if got != want:
-        raise DecodeError(f'{topic}: frame {got!r}, expected {want!r}')
-
-
-def _xyz(v: Any) -> tuple[float, float, float]:
-    return (float(v.x), float(v.y), float(v.z))
-
-
-def decode_odom(msg: Any) -> Arr:
-    """The rigid state ``x[0:12]`` (rwy position, body FRD velocity, phi/theta/psi, body
-    rates) from nav_msgs/Odometry in ``runway`` / ``base_link``."""
-    _frame('odom', msg.header.frame_id, C.FRAME_RUNWAY)
-    _frame('odom child', msg.child_frame_id, C.FRAME_BASE_LINK)
-    pose = msg.pose.pose
-    twist = msg.twist.twist
-    o = pose.orientation
-    raw = np.array([*_xyz(pose.position), *_xyz(twist.linear), *_xyz(twist.angular),
-                    float(o.x), float(o.y), float(o.z), float(o.w)])
-    _finite('odom', raw)
-    if not np.any(raw[9:13]):
-        raise DecodeError('odom: the orientation quaternion is zero')
-    x = np.empty(L.NX_RIGID)
-    x[L.X_P_RWY_M:L.X_P_RWY_M + 3] = C.rwy_from_runway(raw[0:3])
-    x[L.X_V_BODY_MPS:L.X_V_BODY_MPS + 3] = C.frd_from_flu(raw[3:6])
-    x[L.X_OMEGA_BODY_RADPS:L.X_OMEGA_BODY_RADPS + 3] = C.frd_from_flu(raw[6:9])
-    phi, theta, psi = C.euler_rwy_from_quaternion(raw[9:13])
-    x[L.X_EULER_RAD:L.X_EULER_RAD + 3] = (float(phi), float(theta), float(psi))
-    return x
-
-
-def decode_airspeed(msg: Any) -> Arr:
-    """Velocity w.r.t. the air mass, body FRD (m/s), from geometry_msgs/Vector3Stamped."""
-    _frame('airspeed', msg.header.frame_id, C.FRAME_BASE_LINK)
-    return C.frd_from_flu(_finite('airspeed', np.array(_xyz(msg.vector))))
-
-
-def decode_accel(msg: Any) -> Arr:
-    """Load factor (body FRD, n_z = 1 level) and angular acceleration (rad/s^2, FRD), (6,),
-    from the specific force and angular acceleration of geometry_msgs/AccelStamped."""
-    _frame('accel', msg.header.frame_id, C.FRAME_BASE_LINK)
-    raw = _finite('accel', np.array([*_xyz(msg.accel.linear), *_xyz(msg.accel.angular)]))
-    return np.concatenate([C.load_factor_body(raw[0:3]), C.frd_from_flu(raw[3:6])])
-
-
-def _joint_values(topic: str, names: Sequence[str], values: Sequence[float],
-                  wanted: Sequence[str]) -> Arr:
-    names = list(names)
-    if len(values) != len(names):
-        raise DecodeError(f'{topic}: {len(names)} names but {len(values)} values')
-    try:
-        idx = [names.index(n) for n in wanted]
-    except ValueError:
-        missing = sorted(set(wanted) - set(names))
-        raise DecodeError(f'{topic}: missing joints {missing} (have {names})') from None
-    return _finite(topic, np.asarray(values, dtype=np.float64)[idx])
-
-
-def decode_surfaces(msg: Any) -> Arr:
-    """Actuator positions in the core's order (``layout.ACTUATOR_NAMES``), SI, from
-    sensor_msgs/JointState ``position``."""
-    return _joint_values('surfaces', msg.name, msg.position, L.ACTUATOR_NAMES)
-
-
-def decode_struts(msg: Any, leg_names: Sequence[str]) -> Arr:
-    """Per leg (rows in ``leg_names`` order) stroke (m), stroke rate (m/s) and axial strut
-    force (N), from sensor_msgs/JointState position, velocity, effort."""
-    cols = [_joint_values('struts', msg.name, seq, leg_names)
-            for seq in (msg.position, msg.velocity, msg.effort)]
-    return np.stack(cols, axis=1)
-
-
-def decode_wrench(msg: Any) -> Arr:
-    """Ground force on one tire, body FRD (N), from geometry_msgs/WrenchStamped."""
-    _frame('wrench', msg.header.frame_id, C.FRAME_BASE_LINK)
-    return C.frd_from_flu(_finite('wrench', np.array(_xyz(msg.wrench.force))))
-
-
-# --- rebuilt model inputs -----------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
-class AirData:
-    """Air data as the model computes them from the air-relative velocity."""
-
-    airspeed_mps: float
-    alpha_rad: float
-    beta_rad: float
-    qbar_pa: float
-    mach: float
-
-
-def air_data(v_air_body_mps: Arr, h_cg_m: float, runway_elevation_m: float,
-             dt_isa_k: float) -> AirData:
-    """Airspeed, alpha, beta, dynamic pressure and Mach of a body-axis air velocity.
-
-    The model's own function (:func:`terminal_sim_ros.core.model.air_data`, so the floats
-    agree): ``V^2 = (u^2 + w^2) + v^2``, ``alpha = atan2(w, u)``, ``beta = asin(clip(v /
-    V))``, zero below 1e-9 m/s; the atmosphere (USSA 1976) at ``runway_elevation_m +
-    h_cg_m``.
-    """
-    _, _, rho, a_sound = isa(runway_elevation_m + h_cg_m, dt_isa_k)
-    _, _, vt, alpha, beta, qbar, mach = model_air_data(
-        float(v_air_body_mps[0]), float(v_air_body_mps[1]), float(v_air_body_mps[2]), rho,
-        a_sound)
-    return AirData(vt, alpha, beta, qbar, mach)
-
-
-def leg_contact(force_body_n: Arr, strut_force_n: float) -> bool:
-    """The model's contact flag of one leg (tire deflected), from what is published.
-
-    In core/model.py a leg off the ground has no tire force at all (exactly zero) and its
-    strut force is the gas spring's (at least the preload, > 0); in contact the strut force
-    is the tire normal force times the axis cosine, so the tire force is non-zero unless
-    the deflected tire is momentarily unloaded (lifting off), when the strut force is
-    exactly zero. Hence: in contact <=> the force is non-zero or the strut force is <= 0.
-    Exact for every row of a run (test/nodes/test_state_decode.py).
-    """
-    return bool(np.any(force_body_n != 0.0) or strut_force_n <= 0.0)
-
-
-@dataclass(frozen=True, slots=True)
-class PilotInputs:
-    """What ``pilot_step`` reads: rigid state, outputs (NaN where not carried), actuators."""
-
-    x: Arr
-    y: Arr
-    act: Arr
-
-
-@dataclass(frozen=True)
-class StateDecoder:
-    """Builds the model's ``y`` of one airplane from its decoded messages.
-
-    Args:
-        leg_names: the legs in the model's order.
-        n_outputs: length of ``y`` (``layout.n_outputs``).
-        runway_elevation_m, dt_isa_k: the atmosphere the model uses (packed parameters).
-    """
-
-    leg_names: tuple[str, ...]
-    n_outputs: int
-    runway_elevation_m: float
-    dt_isa_k: float
-
-    @staticmethod
-    def from_params(params: Arr, leg_names: Sequence[str], n_points: int) -> StateDecoder:
-        """The decoder of a packed parameter vector (``Simulation.p``)."""
-        return StateDecoder(tuple(leg_names), L.n_outputs(len(leg_names), n_points),
-                            float(params[L.P_RUNWAY_ELEVATION_M]),
-                            float(params[L.P_DT_ISA_K]))
-
-    def outputs(self, x: Arr, v_air_body_mps: Arr, accel: Arr, struts: Arr,
-                tire_forces_body_n: Sequence[Arr]) -> Arr:
-        """``y`` with air data, load factor, angular acceleration, CG height and per leg
-        stroke, stroke rate, strut force, contact and tire force; NaN elsewhere.
-
-        Args:
-            x: rigid state (:func:`decode_odom`).
-            v_air_body_mps: :func:`decode_airspeed`.
-            accel: :func:`decode_accel`.
-            struts: :func:`decode_struts` (rows in ``leg_names`` order).
-            tire_forces_body_n: :func:`decode_wrench` of each leg, in ``leg_names`` order.
-        """
-        if len(tire_forces_body_n) != len(self.leg_names):
-            raise DecodeError(f'{len(tire_forces_body_n)} tire forces for '
-                              f'{len(self.leg_names)} legs')
-        y = np.full(self.n_outputs, np.nan)
-        h_cg = -float(x[L.X_P_RWY_M + 2])
-        ad = air_data(v_air_body_mps, h_cg, self.runway_elevation_m, self.dt_isa_k)
-        y[L.Y_ALPHA_RAD] = ad.alpha_rad
-        y[L.Y_BETA_RAD] = ad.beta_rad
-        y[L.Y_AIRSPEED_MPS] = ad.airspeed_mps
-        y[L.Y_QBAR_PA] = ad.qbar_pa
-        y[L.Y_MACH] = ad.mach
-        y[L.Y_HEIGHT_CG_M] = h_cg
-        y[L.Y_LOAD_FACTOR:L.Y_LOAD_FACTOR + 3] = accel[0:3]
-        y[L.Y_OMEGA_DOT:L.Y_OMEGA_DOT + 3] = accel[3:6]
-        y[L.Y_V_AIR_BODY_MPS:L.Y_V_AIR_BODY_MPS + 3] = v_air_body_mps
-        for i, force in enumerate(tire_forces_body_n):
-            o = L.Y_LEG0 + L.NY_LEG * i
-            y[o + L.YL_STROKE_M] = struts[i, 0]
-            y[o + L.YL_STROKE_RATE_MPS] = struts[i, 1]
-            y[o + L.YL_STRUT_FORCE_N] = struts[i, 2]
-            y[o + L.YL_CONTACT] = 1.0 if leg_contact(force, float(struts[i, 2])) else 0.0
-            y[o + L.YL_FORCE_BODY_N:o + L.YL_FORCE_BODY_N + 3] = force
-        return y
-
-    def pilot_inputs(self, x: Arr, v_air_body_mps: Arr, accel: Arr, act: Arr, struts: Arr,
-                     tire_forces_body_n: Sequence[Arr]) -> PilotInputs:
-        """The three arrays ``pilot_step`` reads (copies, safe to keep)."""
-        y = self.outputs(x, v_air_body_mps, accel, struts, tire_forces_body_n)
-        return PilotInputs(np.array(x), y, np.array(act))
-
-
-def wind_inputs(x: Arr, v_air_body_mps: Arr) -> tuple[Arr, float, float]:
-    """What ``wind_step`` reads: position (rwy, m), height above the runway (m, ``-z``, as
-    runner.run_loop passes it) and airspeed (m/s, as the model computes it)."""
-    airspeed = air_velocity(float(v_air_body_mps[0]), float(v_air_body_mps[1]),
-                            float(v_air_body_mps[2]))[2]
-    p = np.array(x[L.X_P_RWY_M:L.X_P_RWY_M + 3])
-    return p, -float(p[2]), airspeed
-
-
-def wind_vectors(out: Arr) -> tuple[Arr, Arr]:
-    """The two wind messages' vectors in ``runway`` from ``wind_step``'s ``out``: air-mass
-    velocity (m/s) and angular gust rates (rad/s), as bag/messages.py encodes them."""
-    return (C.runway_from_rwy(out[L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3]),
-            C.runway_from_rwy(out[L.E_GUST_RATE_RADPS:L.E_GUST_RATE_RADPS + 3]))
 
 
 # --- the lockstep protocol's bookkeeping ---------------------------------------------------

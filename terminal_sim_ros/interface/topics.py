@@ -1,0 +1,162 @@
+"""The topic contract: names, standard message types, frames and offered QoS.
+
+The live nodes publish these topics, the recorder and the offline runner write them into
+bags and the reader reads them back, so all import them from here. Names are absolute
+(what rosbag2 records for nodes in the root namespace). Every topic of one airplane has a
+relative form (:func:`relative`, ``aircraft/odom``) that a node in a namespace resolves
+under it; ``/clock`` and ``/diagnostics`` are global in ROS and stay absolute.
+:func:`absolute` turns either form back into the recorded name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from enum import Enum
+
+from terminal_sim_ros.interface.frames import FRAME_BASE_LINK, FRAME_RUNWAY
+
+# sec/nsec of an infinite duration, as rosbag2 writes it (rmw's RMW_DURATION_INFINITE)
+INFINITE_SEC = 9223372036
+INFINITE_NSEC = 854775807
+
+
+class Reliability(Enum):
+    """QoS reliability (rosbag2 v9 strings)."""
+
+    RELIABLE = 'reliable'
+    BEST_EFFORT = 'best_effort'
+
+
+class Durability(Enum):
+    """QoS durability (rosbag2 v9 strings)."""
+
+    VOLATILE = 'volatile'
+    TRANSIENT_LOCAL = 'transient_local'
+
+
+@dataclass(frozen=True, slots=True)
+class Qos:
+    """An offered QoS profile.
+
+    History keep_last with ``depth``; deadline, lifespan and liveliness lease infinite,
+    liveliness automatic.
+    """
+
+    depth: int = 100
+    reliability: Reliability = Reliability.RELIABLE
+    durability: Durability = Durability.VOLATILE
+
+    def as_dict(self) -> dict[str, object]:
+        """The mapping rosbag2 (metadata version 9) writes for one profile."""
+        inf = {'sec': INFINITE_SEC, 'nsec': INFINITE_NSEC}
+        return {'history': 'keep_last', 'depth': self.depth,
+                'reliability': self.reliability.value, 'durability': self.durability.value,
+                'deadline': dict(inf), 'lifespan': dict(inf), 'liveliness': 'automatic',
+                'liveliness_lease_duration': dict(inf),
+                'avoid_ros_namespace_conventions': False}
+
+
+SENSOR_QOS = Qos()                                     # reliable, keep_last 100, volatile
+LATCHED_QOS = Qos(durability=Durability.TRANSIENT_LOCAL)   # late joiners get the modes
+
+
+@dataclass(frozen=True, slots=True)
+class TopicSpec:
+    """One topic of the contract."""
+
+    name: str              # absolute, e.g. /aircraft/odom
+    msgtype: str           # pkg/msg/Type
+    frame_id: str          # header frame ('' where the type has no header or frame)
+    publisher: str         # the node that publishes it
+    qos: Qos = SENSOR_QOS
+
+    @property
+    def relative_name(self) -> str:
+        """The name a node in a namespace publishes (:func:`relative`)."""
+        return relative(self.name)
+
+
+CLOCK = '/clock'
+ODOM = '/aircraft/odom'
+AIRSPEED = '/aircraft/airspeed'
+ACCEL = '/aircraft/accel'
+SURFACES = '/aircraft/surfaces'
+STRUTS = '/gear/struts'
+WIND = '/wind/velocity'
+WIND_RATE = '/wind/angular_rate'
+COMMAND = '/controls/command'
+MODE = '/autoland/mode'
+DIAGNOSTICS = '/diagnostics'
+
+GLOBAL_TOPICS = frozenset({CLOCK, DIAGNOSTICS})
+"""Topics that stay absolute under a namespace (ROS 2 sim time and diagnostics)."""
+
+WRENCH_PREFIX = '/gear/'
+WRENCH_SUFFIX = '/wrench'
+CLEARANCE_PREFIX = '/aircraft/clearance/'
+
+
+def wrench_topic(leg: str) -> str:
+    """Ground force on one tire."""
+    return f'{WRENCH_PREFIX}{leg}{WRENCH_SUFFIX}'
+
+
+def clearance_topic(point: str) -> str:
+    """Height of one structure point above the runway."""
+    return f'{CLEARANCE_PREFIX}{point}'
+
+
+def absolute(name: str) -> str:
+    """A topic name with its leading slash."""
+    return name if name.startswith('/') else f'/{name}'
+
+
+def relative(name: str) -> str:
+    """The namespace-relative form of a topic (``aircraft/odom``); global topics stay
+    absolute (``/clock``)."""
+    full = absolute(name)
+    return full if full in GLOBAL_TOPICS else full[1:]
+
+
+def legs_in(topics: Iterable[str]) -> tuple[str, ...]:
+    """The legs that have a wrench topic among ``topics`` (absolute names), sorted."""
+    return tuple(sorted(t[len(WRENCH_PREFIX):-len(WRENCH_SUFFIX)] for t in topics
+                        if t.startswith(WRENCH_PREFIX) and t.endswith(WRENCH_SUFFIX)))
+
+
+def points_in(topics: Iterable[str]) -> tuple[str, ...]:
+    """The structure points that have a clearance topic among ``topics``, sorted."""
+    return tuple(sorted(t[len(CLEARANCE_PREFIX):] for t in topics
+                        if t.startswith(CLEARANCE_PREFIX)))
+
+
+def contract(leg_names: tuple[str, ...], point_names: tuple[str, ...], *,
+             command: bool = True, mode: bool = False) -> tuple[TopicSpec, ...]:
+    """The topics of one airplane, in publication order within a tick.
+
+    Args:
+        leg_names: gear legs (one wrench topic each, and the names of ``/gear/struts``).
+        point_names: structure points (one clearance topic each).
+        command: include ``/controls/command`` (someone publishes commands).
+        mode: include ``/autoland/mode`` (a pilot flies).
+    """
+    specs = [
+        TopicSpec(CLOCK, 'rosgraph_msgs/msg/Clock', '', 'dynamics'),
+        TopicSpec(ODOM, 'nav_msgs/msg/Odometry', FRAME_RUNWAY, 'dynamics'),
+        TopicSpec(AIRSPEED, 'geometry_msgs/msg/Vector3Stamped', FRAME_BASE_LINK, 'dynamics'),
+        TopicSpec(ACCEL, 'geometry_msgs/msg/AccelStamped', FRAME_BASE_LINK, 'dynamics'),
+        TopicSpec(SURFACES, 'sensor_msgs/msg/JointState', '', 'dynamics'),
+        TopicSpec(STRUTS, 'sensor_msgs/msg/JointState', '', 'dynamics'),
+    ]
+    specs += [TopicSpec(wrench_topic(leg), 'geometry_msgs/msg/WrenchStamped', FRAME_BASE_LINK,
+                        'dynamics') for leg in leg_names]
+    specs += [TopicSpec(clearance_topic(p), 'sensor_msgs/msg/Range', FRAME_BASE_LINK,
+                        'dynamics') for p in point_names]
+    specs.append(TopicSpec(WIND, 'geometry_msgs/msg/Vector3Stamped', FRAME_RUNWAY, 'wind'))
+    specs.append(TopicSpec(WIND_RATE, 'geometry_msgs/msg/Vector3Stamped', FRAME_RUNWAY, 'wind'))
+    if command:
+        specs.append(TopicSpec(COMMAND, 'sensor_msgs/msg/JointState', '', 'autoland'))
+    if mode:
+        specs.append(TopicSpec(MODE, 'std_msgs/msg/String', '', 'autoland', LATCHED_QOS))
+    return tuple(specs)
