@@ -7,16 +7,19 @@ same numbers. Unlike :func:`terminal_sim_ros.core.metrics.summarize` (events and
 peaks of the integrator), everything here is defined on the recorded samples, with no
 interpolation:
 
-- loaded: a leg is loaded at a sample where ``<leg>_force_vertical_n > 0``;
-- kind: ``landing`` (no leg loaded at the first sample, some later), ``takeoff`` (some leg
-  loaded at the first sample, none at a later one), ``ground`` or ``airborne``;
-- touchdown (landings): the first sample with any leg loaded. ``order`` lists the legs that
-  were ever loaded by their first loaded sample (ties: the larger vertical force first, then
-  the name). Sink rate (``vz_rwy_mps``, down positive), pitch, roll, heading, flight-path
-  angle ``atan2(-vz, hypot(vx, vy))`` (ground-relative), airspeed and the CG x/y are the
-  values at that sample;
-- lift-off (take-offs): the first sample with no leg loaded; ground run from the first
-  sample's x;
+- contact: a leg is on the ground at a sample where ``<leg>_contact`` is 1 (the model's
+  flag, a deflected tire: the definition of :mod:`terminal_sim_ros.core.metrics`; a bag
+  rebuilds it exactly from the wrench and the strut force);
+- kind: ``landing`` (no leg on the ground at the first sample, some later), ``takeoff``
+  (some leg on the ground at the first sample, none at a later one), ``ground`` or
+  ``airborne``;
+- touchdown (landings): the first sample with any leg on the ground. ``order`` lists the
+  legs that were ever on the ground by their first such sample (ties: the larger vertical
+  force first, then the name). Sink rate (``vz_rwy_mps``, down positive), pitch, roll,
+  heading, flight-path angle ``atan2(-vz, hypot(vx, vy))`` (ground-relative), airspeed and
+  the CG x/y are the values at that sample;
+- lift-off (take-offs): the first sample with no leg on the ground; ground run from the
+  first sample's x;
 - gear loads: per leg the peak vertical force, and the peak |longitudinal| (drag, along the
   airplane's heading in the runway plane, positive forward) and |lateral| (across the
   heading, positive right) force with their signed values and times. Longitudinal and
@@ -27,11 +30,12 @@ interpolation:
   x/y at that sample (the bag does not carry the point's own position). Clearances are
   float32 in the bag (sensor_msgs/Range), so this function rounds them to float32 for every
   source: offline and bag then give identical minima and instants;
-- bounces (landings): the times, after touchdown, that every main leg became unloaded after
-  some main leg had been loaded;
-- stop: the first sample at or after touchdown with ``ground_speed_mps < 0.1``; rollout
-  distance: stop (or last sample) x minus touchdown x; centerline deviation: max |y| of the
-  CG from touchdown to the end.
+- bounces (landings): the samples after touchdown where every main leg has left the ground
+  after some main leg was on it (:func:`terminal_sim_ros.core.metrics.bounce_indices`);
+- stop: the first sample at or after touchdown where the core's stop condition holds
+  (:func:`terminal_sim_ros.core.metrics.stopped_at`: every tire on the ground, ground speed
+  at or below the stop speed); rollout distance: stop (or last sample) x minus touchdown x;
+  centerline deviation: max |y| of the CG from touchdown to the end.
 
 Other float64 columns of the bag are recomputed through quaternions and frame flips, so
 they match the offline columns to ~1e-12 relative, not bit for bit.
@@ -47,9 +51,10 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.errors import TerminalSimError
-from terminal_sim_ros.core.metrics import main_legs
+from terminal_sim_ros.core.metrics import STOP_SPEED_MPS, bounce_indices, main_legs, stopped_at
+from terminal_sim_ros.interface.columns import history_columns, tire_force_column, tire_force_specs
+from terminal_sim_ros.interface.topics import legs_in, points_in
 
 if TYPE_CHECKING:
     from terminal_sim_ros.bag.reader import BagData
@@ -59,16 +64,13 @@ Arr = npt.NDArray[np.float64]
 Columns = Mapping[str, npt.NDArray[Any]]
 Kind = Literal['landing', 'takeoff', 'ground', 'airborne']
 
-STOP_SPEED_MPS = 0.1
-
-
 class AnalysisError(TerminalSimError):
     """The columns lack what the analysis needs."""
 
 
 @dataclass(frozen=True, slots=True)
 class Touchdown:
-    """The first loaded sample of a landing (angles in degrees, speeds in m/s)."""
+    """The first sample of a landing with a leg on the ground (angles in deg, speeds in m/s)."""
 
     index: int
     time_s: float
@@ -85,7 +87,7 @@ class Touchdown:
 
 @dataclass(frozen=True, slots=True)
 class Liftoff:
-    """The first sample of a take-off with no leg loaded."""
+    """The first sample of a take-off with no leg on the ground."""
 
     index: int
     time_s: float
@@ -108,7 +110,7 @@ class LegLoads:
     max_abs_lateral_n: float
     lateral_at_max_n: float
     max_lateral_time_s: float
-    first_loaded_time_s: float | None
+    first_contact_time_s: float | None
 
 
 @dataclass(frozen=True, slots=True)
@@ -164,7 +166,7 @@ def heading_frame_forces(columns: Columns, leg: str) -> tuple[Arr, Arr]:
     runway plane along the heading (positive forward) and across it (positive right).
     """
     phi, theta = _col(columns, 'phi_rad'), _col(columns, 'theta_rad')
-    fx, fy, fz = (_col(columns, f'{leg}_force_{a}_body_n') for a in 'xyz')
+    fx, fy, fz = (_col(columns, tire_force_column(leg, a)) for a in 'xyz')
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
     # body -> heading-aligned level frame (rotation by theta then phi; psi drops out)
@@ -177,19 +179,23 @@ def _deg(v: float) -> float:
     return math.degrees(v)
 
 
-def _loaded(columns: Columns, legs: Sequence[str]) -> tuple[dict[str, Arr], npt.NDArray[np.bool_]]:
-    fv = {leg: _col(columns, f'{leg}_force_vertical_n') for leg in legs}
-    return fv, np.array([fv[leg] > 0.0 for leg in legs]).reshape(len(legs), -1)
+def _contact(columns: Columns, legs: Sequence[str], n: int) -> npt.NDArray[np.bool_]:
+    """(legs, n): the model's contact flag of each leg at each sample."""
+    return np.array([_col(columns, f'{leg}_contact') > 0.5 for leg in legs],
+                    dtype=bool).reshape(len(legs), n)
 
 
-def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[str]
-            ) -> Analysis:
+def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[str], *,
+            stop_speed_mps: float = STOP_SPEED_MPS) -> Analysis:
     """The sample-based metrics of a run (see the module docstring for the definitions).
 
     Args:
         columns: named columns as :func:`offline_columns` or :func:`bag_columns` give them.
-        leg_names: the gear legs to analyse (``<leg>_force_*`` columns).
+        leg_names: the gear legs to analyse (``<leg>_force_*`` and ``<leg>_contact``
+            columns).
         point_names: the structure points (``<point>_clearance_m`` columns).
+        stop_speed_mps: the stop speed of the run (the model's default unless the
+            scenario set another).
 
     Raises:
         AnalysisError: a needed column is missing, or there are no samples.
@@ -200,14 +206,15 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
     if n == 0:
         raise AnalysisError('no samples')
     x, y = _col(columns, 'x_rwy_m'), _col(columns, 'y_rwy_m')
-    fv, loaded = _loaded(columns, legs)
-    any_loaded: npt.NDArray[np.bool_] = np.any(loaded, axis=0) if legs else np.zeros(n, dtype=bool)
+    fv = {leg: _col(columns, f'{leg}_force_vertical_n') for leg in legs}
+    down = _contact(columns, legs, n)
+    any_down: npt.NDArray[np.bool_] = np.asarray(down.any(axis=0))
     mains = [k for k, leg in enumerate(legs) if leg in main_legs(legs)]
-    mains_loaded: npt.NDArray[np.bool_] = np.any(loaded[mains], axis=0) if mains else any_loaded
+    mains_down = np.asarray(down[mains].any(axis=0)) if mains else any_down
 
-    first = {leg: int(np.argmax(loaded[k])) for k, leg in enumerate(legs) if loaded[k].any()}
+    first = {leg: int(np.argmax(down[k])) for k, leg in enumerate(legs) if down[k].any()}
     gear = {}
-    for leg in legs:
+    for k, leg in enumerate(legs):
         f_long, f_lat = heading_frame_forces(columns, leg)
         iv, il, ia = int(np.argmax(fv[leg])), int(np.argmax(np.abs(f_long))), \
             int(np.argmax(np.abs(f_lat)))
@@ -217,7 +224,7 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
             max_longitudinal_time_s=float(t[il]),
             max_abs_lateral_n=float(abs(f_lat[ia])), lateral_at_max_n=float(f_lat[ia]),
             max_lateral_time_s=float(t[ia]),
-            first_loaded_time_s=float(t[first[leg]]) if leg in first else None)
+            first_contact_time_s=float(t[first[leg]]) if leg in first else None)
 
     clearance = {}
     for pt in point_names:
@@ -226,16 +233,16 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
         clearance[pt] = ClearanceMin(float(c[j]), float(t[j]), float(x[j]), float(y[j]))
 
     kind: Kind
-    if any_loaded[0]:
-        kind = 'takeoff' if not any_loaded.all() else 'ground'
+    if any_down[0]:
+        kind = 'takeoff' if not any_down.all() else 'ground'
     else:
-        kind = 'landing' if any_loaded.any() else 'airborne'
+        kind = 'landing' if any_down.any() else 'airborne'
 
     touchdown = liftoff = None
     bounces: list[float] = []
     stopped, stop_time, rollout, max_dev = False, None, None, None
     if kind == 'landing':
-        i = int(np.argmax(any_loaded))
+        i = int(np.argmax(any_down))
         order = sorted(first, key=lambda leg: (first[leg], -fv[leg][first[leg]], leg))
         vx, vy, vz = (_col(columns, f'v{a}_rwy_mps')[i] for a in 'xyz')
         touchdown = Touchdown(
@@ -246,18 +253,16 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
             flight_path_deg=_deg(math.atan2(-vz, math.hypot(vx, vy))),
             airspeed_mps=float(_col(columns, 'airspeed_mps')[i]),
             x_m=float(x[i]), y_m=float(y[i]))
-        m = mains_loaded[i:]
-        seen = np.maximum.accumulate(m)
-        off = np.flatnonzero(seen[1:] & m[:-1] & ~m[1:]) + 1 + i
-        bounces = [float(t[k]) for k in off]
-        slow = np.flatnonzero(_col(columns, 'ground_speed_mps')[i:] < STOP_SPEED_MPS)
+        bounces = [float(t[k]) for k in bounce_indices(mains_down[i:]) + i]
+        slow = np.flatnonzero(stopped_at(_col(columns, 'ground_speed_mps')[i:], down[:, i:],
+                                         stop_speed_mps))
         stopped = slow.size > 0
         k_stop = i + int(slow[0]) if stopped else n - 1
         stop_time = float(t[k_stop]) if stopped else None
         rollout = float(x[k_stop] - x[i])
         max_dev = float(np.max(np.abs(y[i:])))
     elif kind == 'takeoff':
-        i = int(np.argmax(~any_loaded))
+        i = int(np.argmax(~any_down))
         liftoff = Liftoff(index=i, time_s=float(t[i]),
                           pitch_deg=_deg(_col(columns, 'theta_rad')[i]),
                           airspeed_mps=float(_col(columns, 'airspeed_mps')[i]),
@@ -271,16 +276,14 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
 # --- the two sources ---------------------------------------------------------------------------
 def offline_columns(h: History, every: int = 1) -> dict[str, Arr]:
     """``History.columns()`` plus the body-axis tire forces ``<leg>_force_{x,y,z}_body_n``
-    (what ``/gear/<leg>/wrench`` carries), so the offline run has every column
-    :func:`analyze` reads from a bag.
+    (what ``/gear/<leg>/wrench`` carries,
+    :func:`terminal_sim_ros.interface.columns.tire_force_specs`), so the offline run has
+    every column :func:`analyze` reads from a bag.
 
     ``every``: keep every n-th row, the rows a bag of the run holds (one a control period,
     ``RunResult.substeps``).
     """
-    cols = h.columns()
-    for leg in h.leg_names:
-        for k, a in enumerate('xyz'):
-            cols[f'{leg}_force_{a}_body_n'] = h.leg(leg, L.YL_FORCE_BODY_N + k)
+    cols = h.columns() | history_columns(h, tire_force_specs(h.leg_names))
     if every > 1:
         cols = {k: v[::every] for k, v in cols.items()}
     return cols
@@ -291,12 +294,9 @@ def bag_columns(bag: BagData) -> tuple[dict[str, npt.NDArray[Any]], tuple[str, .
     """The bag's columns (:func:`terminal_sim_ros.bag.reader.history_columns`) with the leg
     and point names found in it.
     """
-    from terminal_sim_ros.bag.reader import history_columns
-    legs = tuple(sorted(t.split('/')[2] for t in bag.topics
-                        if t.startswith('/gear/') and t.endswith('/wrench')))
-    prefix = '/aircraft/clearance/'
-    points = tuple(sorted(t[len(prefix):] for t in bag.topics if t.startswith(prefix)))
-    return history_columns(bag, legs, points), legs, points
+    from terminal_sim_ros.bag.reader import history_columns as read_columns
+    legs, points = legs_in(bag.topics), points_in(bag.topics)
+    return read_columns(bag, legs, points), legs, points
 
 
 def format_analysis(a: Analysis) -> str:

@@ -9,11 +9,18 @@ report identical numbers for identical histories. Definitions:
   longitudinal tire forces and the largest stroke, taken at every integration sub-step;
 - clearances: per structure point the smallest height above the runway over the run; a
   strike is every contact of a structure point with the runway;
-- bounces: the times the airplane left the ground with every main leg after having touched
-  down (a main-gear lift-off of all mains followed by flight);
-- stopped: a stop event happened (ground speed below the stop speed with every wheel on the
-  ground); rollout distance from the touchdown point to the stop (or the end);
+- bounces: the times the airplane left the ground with every main leg after some main leg
+  was on it (:func:`bounce_indices` over the contact of the mains after each touchdown and
+  lift-off event);
+- stopped: a stop event happened: the instant, located inside the step, where the stop
+  condition (:func:`stopped_at`: every tire on the ground, ground speed at or below the stop
+  speed) starts to hold; rollout distance from the touchdown point to the stop (or the end);
 - lateral deviation: the largest |y| of the CG from touchdown to the end of the run.
+
+Contact is the model's: a leg is on the ground while its tire is deflected (the ``contact``
+output; touchdown and lift-off events are where the deflection crosses zero). The sampled
+analysis of a bag or a history (:mod:`terminal_sim_ros.analysis.metrics`) applies the same
+definitions (:func:`main_legs`, :func:`bounce_indices`, :func:`stopped_at`) to the samples.
 """
 
 from __future__ import annotations
@@ -22,10 +29,15 @@ import math
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core.aircraft import ModelOptions
 from terminal_sim_ros.core.integrator import N_PEAK_LEG
 from terminal_sim_ros.core.simulation import History
+
+STOP_SPEED_MPS = ModelOptions().stop_speed_mps
+"""The model's default stop speed (``ModelOptions.stop_speed_mps``, m/s)."""
 
 
 def _interp(t: float, times: np.ndarray, values: np.ndarray) -> float:
@@ -58,6 +70,34 @@ def summary_outputs(n_legs: int, n_points: int) -> tuple[int, ...]:
 def main_legs(leg_names: tuple[str, ...]) -> tuple[str, ...]:
     """The main legs: every leg that is not the nose (or tail) wheel."""
     return tuple(n for n in leg_names if n not in ('nose', 'tail_wheel'))
+
+
+def bounce_indices(mains_in_contact: npt.ArrayLike) -> npt.NDArray[np.intp]:
+    """The bounces in a sequence of "some main leg is on the ground" flags: the indices
+    ``k`` where some main leg was on the ground at ``k - 1`` and none is at ``k``."""
+    m = np.asarray(mains_in_contact, dtype=bool)
+    return np.flatnonzero(m[:-1] & ~m[1:]) + 1
+
+
+def stopped_at(ground_speed_mps: npt.ArrayLike, legs_in_contact: npt.ArrayLike,
+               stop_speed_mps: float = STOP_SPEED_MPS) -> npt.NDArray[np.bool_]:
+    """The stop condition at each sample: every tire on the ground and the horizontal
+    ground speed at or below the stop speed.
+
+    The integrator's stop event function (the last entry of
+    :func:`terminal_sim_ros.core.integrator.event_values`: ground speed minus stop speed
+    while every tire is deflected, else +1) is at or below zero exactly where this holds.
+
+    Args:
+        ground_speed_mps: (n,) horizontal ground speed of the CG.
+        legs_in_contact: (legs, n) contact flags (no legs: never stopped).
+        stop_speed_mps: the stop speed.
+    """
+    contact = np.asarray(legs_in_contact, dtype=bool)
+    speed = np.asarray(ground_speed_mps, dtype=np.float64)
+    if contact.shape[0] == 0:
+        return np.zeros(speed.shape, dtype=bool)
+    return np.asarray(np.all(contact, axis=0) & (speed <= stop_speed_mps))
 
 
 def summarize(h: History, dt_s: float) -> dict[str, Any]:
@@ -104,20 +144,14 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
                                  'x_m': float(h.point(name, L.YP_POINT_RWY_M)[k]),
                                  'y_m': float(h.point(name, L.YP_POINT_RWY_M + 1)[k])}
     strikes = [{'point': e.name, 'time_s': e.time_s} for e in h.events if e.kind == 'strike']
-    mains = set(main_legs(h.leg_names))
+    mains = main_legs(h.leg_names)
     in_contact = {n: False for n in h.leg_names}
-    bounces = 0
-    landed = False
+    mains_down = [False]            # after each touchdown or lift-off event
     for e in h.events:
-        if e.kind == 'touchdown':
-            in_contact[e.name] = True
-            if e.name in mains:
-                landed = True
-        elif e.kind == 'liftoff':
-            was = any(in_contact[n] for n in mains)
-            in_contact[e.name] = False
-            if landed and was and not any(in_contact[n] for n in mains):
-                bounces += 1
+        if e.kind in ('touchdown', 'liftoff'):
+            in_contact[e.name] = e.kind == 'touchdown'
+            mains_down.append(any(in_contact[n] for n in mains))
+    bounces = len(bounce_indices(mains_down))
     stops = [e for e in h.events if e.kind == 'stop']
     stopped = bool(stops)
     rollout = None

@@ -21,6 +21,8 @@ from terminal_sim_ros.analysis import (
 from terminal_sim_ros.bag.offline import write_run_bag
 from terminal_sim_ros.bag.reader import read_bag
 from terminal_sim_ros.cli import main
+from terminal_sim_ros.core.aircraft import ModelOptions
+from terminal_sim_ros.core.metrics import STOP_SPEED_MPS, bounce_indices, stopped_at
 from terminal_sim_ros.runner import RunResult, run_scenario
 from terminal_sim_ros.scenario import load_scenario
 
@@ -78,22 +80,28 @@ def test_bag_analysis_equals_offline_analysis_field_by_field(
         assert np.float32(c.min_m) == c.min_m
 
 
-def test_touchdown_order_matches_the_core_summary(run: RunResult,
+def test_touchdown_bounces_and_stop_match_the_core_summary(run: RunResult,
                                                    both: tuple[Analysis, Analysis]) -> None:
     core = run.summary.to_dict()['touchdown']
     for a in both:
         assert a.touchdown is not None
         assert list(a.touchdown.order) == core['order'] == ['left', 'right', 'nose']
-        # the first loaded sample (one a control period) is the first at or after the event
+        # the first sample with a leg on the ground (one a control period) is the first at
+        # or after the event
         assert 0.0 <= a.touchdown.time_s - core['time_s'] < run.control_period_s + 1e-9
-        assert len(a.bounces) == run.summary.to_dict()['bounces']
+        assert len(a.bounces) == run.summary.bounces
+        # one definition of stopped: the first sample where the core's stop condition holds,
+        # the first sample at or after the core's stop event
+        assert a.stopped and run.summary.stopped
+        assert a.stop_time_s is not None
+        assert 0.0 <= a.stop_time_s - run.summary.stop_time_s < run.control_period_s + 1e-9
 
 
 def test_main_leg_peaks_match_the_core_within_sampling(run: RunResult,
                                                         both: tuple[Analysis, Analysis]) -> None:
     offline, _ = both
     for leg in ('left', 'right'):
-        core, ours = run.summary.to_dict()['gear'][leg], offline.gear[leg]
+        core, ours = run.summary['gear'][leg], offline.gear[leg]
         assert ours.max_vertical_n <= core['max_vertical_n'] * (1 + 1e-12)
         assert ours.max_abs_longitudinal_n <= core['max_longitudinal_n'] * (1 + 1e-12)
         assert ours.max_abs_lateral_n <= core['max_lateral_n'] * (1 + 1e-12)
@@ -138,3 +146,20 @@ def test_cli_analyze_bad_bag_exits_2_with_one_line(kind: str, tmp_path: Path,
 def test_result_is_frozen(both: tuple[Analysis, Analysis]) -> None:
     with pytest.raises(dataclasses.FrozenInstanceError):
         both[0].kind = 'takeoff'  # type: ignore[misc]
+
+
+def test_stop_condition_needs_every_tire_down_and_the_stop_speed() -> None:
+    speed = np.array([0.2, 0.05, 0.05, 0.04, 0.0])
+    down = np.array([[True, True, False, True, True],
+                     [True, True, True, True, True]])
+    np.testing.assert_array_equal(stopped_at(speed, down, 0.05),
+                                  [False, True, False, True, True])
+    assert not stopped_at(speed, np.zeros((0, 5), dtype=bool), 0.05).any()
+    assert STOP_SPEED_MPS == ModelOptions().stop_speed_mps
+
+
+def test_a_bounce_is_every_main_leaving_after_one_was_down() -> None:
+    np.testing.assert_array_equal(bounce_indices([False, True, True, False, True, False]),
+                                  [3, 5])
+    assert bounce_indices([False, False, True]).size == 0
+    assert bounce_indices([]).size == 0
