@@ -10,12 +10,12 @@ import yaml
 from mcap.reader import make_reader
 from rosbags.typesys import Stores, get_typestore
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.reader import read_bag
 from terminal_sim_ros.bag.writer import BagWriter, check_output_path
 from terminal_sim_ros.cli import main
 from terminal_sim_ros.core.errors import TerminalSimError
+from terminal_sim_ros.interface import topics as T
 
 KILTED = get_typestore(Stores.ROS2_KILTED)
 

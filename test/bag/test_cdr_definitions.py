@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.cdr import FixedLayout
 from terminal_sim_ros.bag.definitions import TYPE_HASH
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.messages import MessageEncoder, string_message
 from terminal_sim_ros.bag.msgdefs import full_msgdef, known_types, type_hash, typestore
+from terminal_sim_ros.interface import topics as T
 
 KILTED = get_typestore(Stores.ROS2_KILTED)
 LEGS = ('nose', 'left', 'right')

@@ -14,12 +14,12 @@ import yaml
 from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.definitions import TYPE_HASH
 from terminal_sim_ros.bag.offline import BagInfo
 from terminal_sim_ros.bag.reader import BagData, history_columns, read_bag
 from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.nodes.conversions import stamp_ns
+from terminal_sim_ros.interface import topics as T
+from terminal_sim_ros.interface.stamps import stamp_ns
 from terminal_sim_ros.runner import RunResult
 
 

@@ -15,13 +15,13 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.errors import BagError
 from terminal_sim_ros.bag.messages import MessageEncoder
 from terminal_sim_ros.bag.offline import BagInfo
 from terminal_sim_ros.bag.reader import history_columns, read_bag
 from terminal_sim_ros.bag.writer import BagWriter
-from terminal_sim_ros.nodes.conversions import sec_nanosec
+from terminal_sim_ros.interface import topics as T
+from terminal_sim_ros.interface.stamps import sec_nanosec
 from terminal_sim_ros.runner import RunResult
 
 CLOCK_SPEC = (T.TopicSpec(T.CLOCK, 'rosgraph_msgs/msg/Clock', '', 'dynamics'),)
@@ -94,8 +94,8 @@ def test_cut_in_the_file_header_is_an_error(clock_bag: tuple[Path, np.ndarray],
 WRITER_KILLED = textwrap.dedent('''
     import os, signal, sys
     import numpy as np
-    from terminal_sim_ros.bag import topics as T
     from terminal_sim_ros.bag.writer import BagWriter
+    from terminal_sim_ros.interface import topics as T
     sys.path.insert(0, {test_dir!r})
     from test_truncated_bag import clock_messages
     t, msgs = clock_messages(3000)

@@ -2,7 +2,8 @@
 
 An offline run's rows are encoded exactly as the dynamics node publishes them
 (bag.messages: Rows -> topic_fields -> MessageEncoder), deserialized again (rosbags, as a
-subscriber would) and decoded with nodes/state_decode.py. Checked, without DDS:
+subscriber would) and decoded with the decoders of interface/codecs.py that
+nodes/state_decode.py hands to the nodes. Checked, without DDS:
 
 - every row of crosswind_8mps: the rigid state, actuators and the outputs the pilot and the
   wind read equal the History values (to 1e-12 relative; all but the load factor, which
@@ -29,12 +30,13 @@ from typing import Any
 import numpy as np
 import pytest
 
-from terminal_sim_ros.bag import topics as T
-from terminal_sim_ros.bag.messages import MessageEncoder, Rows, topic_fields
+from terminal_sim_ros.bag.messages import MessageEncoder
 from terminal_sim_ros.bag.msgdefs import typestore
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.simulation import Simulation
+from terminal_sim_ros.interface import topics as T
+from terminal_sim_ros.interface.codecs import Rows, topic_fields
 from terminal_sim_ros.nodes import state_decode as D
 from terminal_sim_ros.pilot.law import pilot_step
 from terminal_sim_ros.runner import RunResult, make_simulation, pilot_arrays, run_scenario

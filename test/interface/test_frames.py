@@ -18,7 +18,8 @@ from scipy.spatial.transform import Rotation
 
 from terminal_sim_ros.core.frames import dcm_rwy_from_body
 from terminal_sim_ros.core.units import G0_MPS2
-from terminal_sim_ros.nodes import conversions as C
+from terminal_sim_ros.interface import frames as C
+from terminal_sim_ros.interface import stamps as S
 
 F = np.diag([1.0, -1.0, -1.0])
 RNG = np.random.default_rng(20240611)
@@ -126,11 +127,11 @@ def test_core_quaternion_rotates_like_the_core_dcm() -> None:
 def test_time_conversions_round_trip() -> None:
     ns = np.array([0, 1, 999_999_999, 1_000_000_000, 5_000_000_000_123, -1, -1_500_000_000],
                   dtype=np.int64)
-    sec, nsec = C.sec_nanosec(ns)
+    sec, nsec = S.sec_nanosec(ns)
     assert np.all((nsec >= 0) & (nsec < 1_000_000_000))
-    np.testing.assert_array_equal(C.ns_from_sec_nanosec(sec, nsec), ns)
+    np.testing.assert_array_equal(S.ns_from_sec_nanosec(sec, nsec), ns)
     t = np.arange(0, 12001) * 0.005
-    np.testing.assert_array_equal(C.stamp_ns(C.time_s(C.stamp_ns(t))), C.stamp_ns(t))
-    assert C.stamp_ns(0.005 * 3) == 15_000_000
+    np.testing.assert_array_equal(S.stamp_ns(S.time_s(S.stamp_ns(t))), S.stamp_ns(t))
+    assert S.stamp_ns(0.005 * 3) == 15_000_000
     with pytest.raises(ValueError, match='int32'):
-        C.sec_nanosec(np.array([2**62]))
+        S.sec_nanosec(np.array([2**62]))
