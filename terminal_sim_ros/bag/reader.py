@@ -46,7 +46,7 @@ if TYPE_CHECKING:
 
 IArr = npt.NDArray[np.int64]
 _MCAP_MAGIC = b'\x89MCAP0\r\n'
-_BASE, _NAME, _ARRAY, _SEQUENCE = 1, 2, 3, 4
+_BASE, _NAME, _SEQUENCE = 1, 2, 4      # rosbags field kinds (3: a fixed-length array)
 _NUMERIC = {'bool', 'byte', 'char', 'int8', 'uint8', 'int16', 'uint16', 'int32', 'uint32',
             'int64', 'uint64', 'float32', 'float64'}
 
@@ -417,40 +417,36 @@ def _decode_topic(store: Typestore, topic: str, msgtype: str, t: IArr,
 def _shape_of(store: Typestore, msgtype: str, msg: Any, prefix: str,
               strings: dict[str, Any], lengths: dict[str, int]) -> None:
     """The strings and sequence lengths of one message (the FixedLayout arguments)."""
-    for name, desc in store.fielddefs[msgtype][1]:
-        path = f'{prefix}{name}'
-        value = getattr(msg, name)
-        kind = int(desc[0])
-        if kind == _NAME:
-            _shape_of(store, str(desc[1]), value, f'{path}.', strings, lengths)
-        elif kind == _BASE and desc[1][0] == 'string':
+    for path, value, kind in _fields_of(store, msgtype, msg, prefix):
+        if kind in ('string', 'strings'):
             strings[path] = value
-        elif kind in (_ARRAY, _SEQUENCE):
-            sub = desc[1][0]
-            if int(sub[0]) == _BASE and sub[1][0] == 'string':
-                strings[path] = tuple(value)
-            elif int(sub[0]) == _BASE and kind == _SEQUENCE:
-                lengths[path] = len(value)
-            elif int(sub[0]) != _BASE:
-                raise BagError(f'{msgtype}: sequences of messages are read slowly')
+        elif kind == 'sequence':
+            lengths[path] = len(value)
+        elif kind == 'messages':
+            raise BagError(f'{msgtype}: sequences of messages are read slowly')
 
 
-def _leaves(store: Typestore, msgtype: str, msg: Any, prefix: str
-            ) -> Iterator[tuple[str, Any, bool]]:
-    """(path, value, is_string) of every leaf of a message (not of message sequences)."""
+def _fields_of(store: Typestore, msgtype: str, msg: Any, prefix: str
+               ) -> Iterator[tuple[str, Any, str]]:
+    """(path, value, kind) of every leaf field of a message; kind: ``number``, ``string``,
+    ``array`` (fixed length), ``sequence`` (numbers), ``strings`` (a tuple) or ``messages``
+    (a sequence of messages, not opened)."""
     for name, desc in store.fielddefs[msgtype][1]:
         path = f'{prefix}{name}'
         value = getattr(msg, name)
         kind = int(desc[0])
         if kind == _NAME:
-            yield from _leaves(store, str(desc[1]), value, f'{path}.')
+            yield from _fields_of(store, str(desc[1]), value, f'{path}.')
         elif kind == _BASE:
-            yield path, value, desc[1][0] == 'string'
+            yield path, value, 'string' if desc[1][0] == 'string' else 'number'
         else:
             sub = desc[1][0]
-            if int(sub[0]) == _BASE:
-                is_str = sub[1][0] == 'string'
-                yield path, (tuple(value) if is_str else np.asarray(value)), is_str
+            if int(sub[0]) != _BASE:
+                yield path, value, 'messages'
+            elif sub[1][0] == 'string':
+                yield path, tuple(value), 'strings'
+            else:
+                yield path, np.asarray(value), 'sequence' if kind == _SEQUENCE else 'array'
 
 
 def _decode_slow(store: Typestore, topic: str, msgtype: str, t: IArr,
@@ -459,8 +455,11 @@ def _decode_slow(store: Typestore, topic: str, msgtype: str, t: IArr,
     texts: dict[str, list[Any]] = {}
     for d in datas:
         msg = store.deserialize_cdr(d, msgtype)
-        for path, value, is_str in _leaves(store, msgtype, msg, ''):
-            (texts if is_str else cols).setdefault(path, []).append(value)
+        for path, value, kind in _fields_of(store, msgtype, msg, ''):
+            if kind in ('string', 'strings'):
+                texts.setdefault(path, []).append(value)
+            elif kind != 'messages':
+                cols.setdefault(path, []).append(value)
     fields: dict[str, npt.NDArray[Any]] = {}
     for path, values in cols.items():
         shapes = {np.shape(v) for v in values}
