@@ -576,8 +576,3 @@ def wind_inputs(x: Arr, v_air_body_mps: Arr) -> tuple[Arr, float, float]:
     p = np.array(x[L.X_P_RWY_M:L.X_P_RWY_M + 3])
     return p, -float(p[2]), airspeed
 
-
-def wind_vectors(out: Arr) -> tuple[Arr, Arr]:
-    """The two wind messages' vectors in ``runway`` from ``wind_step``'s ``out``
-    (:func:`wind_runway`)."""
-    return wind_runway(out)

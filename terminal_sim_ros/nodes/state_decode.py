@@ -36,8 +36,8 @@ from terminal_sim_ros.interface.codecs import (
     decode_wrench,
     leg_contact,
     wind_inputs,
-    wind_vectors,
 )
+from terminal_sim_ros.interface.codecs import wind_runway as wind_vectors
 from terminal_sim_ros.interface.errors import DecodeError
 from terminal_sim_ros.interface.stamps import (
     NS_PER_S,

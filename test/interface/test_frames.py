@@ -135,3 +135,13 @@ def test_time_conversions_round_trip() -> None:
     assert S.stamp_ns(0.005 * 3) == 15_000_000
     with pytest.raises(ValueError, match='int32'):
         S.sec_nanosec(np.array([2**62]))
+
+
+def test_base_link_vectors_rotate_into_runway_as_the_core_rotates_into_rwy() -> None:
+    phi, theta, psi = random_angles(40)
+    v_body = RNG.normal(size=(40, 3)) * 30.0
+    q = C.quaternion_runway_from_base_link(phi, theta, psi) * 3.0     # not unit: normalised
+    got = C.rwy_from_runway(C.runway_vector_from_base_link(q, C.flu_from_frd(v_body)))
+    for k in range(len(phi)):
+        np.testing.assert_allclose(got[k], dcm_rwy_from_body(phi[k], theta[k], psi[k])
+                                   @ v_body[k], rtol=0, atol=1e-12)

@@ -35,6 +35,7 @@ from terminal_sim_ros.bag.msgdefs import typestore
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.simulation import Simulation
+from terminal_sim_ros.interface import codecs as K
 from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.interface.codecs import Rows, topic_fields
 from terminal_sim_ros.nodes import state_decode as D
@@ -247,7 +248,7 @@ def test_wind_on_decoded_inputs_gives_the_offline_wind() -> None:
         wind_step(params, state, D.sim_time_s(got.stamps_ns[k], result.dt_s), p, h_agl,
                   airspeed, dt, out)
         assert np.array_equal(out, env[k]), f'period {k}'
-    wind, rate = D.wind_vectors(env[-1])
+    wind, rate = K.wind_runway(env[-1])
     assert np.array_equal(wind, env[-1, 0:3] * [1.0, -1.0, -1.0])
     assert np.array_equal(rate, env[-1, 3:6] * [1.0, -1.0, -1.0])
 
