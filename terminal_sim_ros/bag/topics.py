@@ -1,5 +1,7 @@
-"""The topic contract under its former module name (:mod:`terminal_sim_ros.interface.topics`
-holds it; this module only re-exports it)."""
+"""The topic contract, re-exported for the modules that import it from the bag package.
+
+It is defined in :mod:`terminal_sim_ros.interface.topics`; nothing is defined here.
+"""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
-"""Frame flips and stamps under their former module name, for the nodes that import it.
+"""Frame flips and stamps, re-exported for the nodes that import them from here.
 
-The flips live in :mod:`terminal_sim_ros.interface.frames` and the stamps in
-:mod:`terminal_sim_ros.interface.stamps`; this module only re-exports them.
+The flips are defined in :mod:`terminal_sim_ros.interface.frames` (the one place frames
+flip) and the stamps in :mod:`terminal_sim_ros.interface.stamps`; nothing is defined here.
 """
 
 from __future__ import annotations
