@@ -45,8 +45,10 @@ frame or a missing joint name.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
+from operator import attrgetter
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -83,30 +85,39 @@ def _xyz(prefix: str, v: Arr) -> Fields:
     return {f'{prefix}.x': v[..., 0], f'{prefix}.y': v[..., 1], f'{prefix}.z': v[..., 2]}
 
 
+def _stacked(values: Values, paths: Sequence[str]) -> Arr:
+    """The values of ``paths`` on the last axis: (k,) for one message, (n, k) for a series."""
+    a = np.array([values[p] for p in paths], dtype=np.float64)
+    return a if a.ndim == 1 else np.moveaxis(a, 0, -1)
+
+
 def _vec(values: Values, prefix: str) -> Arr:
-    return np.stack([np.asarray(values[f'{prefix}.{a}'], dtype=np.float64) for a in 'xyz'],
-                    axis=-1)
+    return _stacked(values, (f'{prefix}.x', f'{prefix}.y', f'{prefix}.z'))
 
 
 def _paths(prefix: str, axes: str = 'xyz') -> tuple[str, ...]:
     return tuple(f'{prefix}.{a}' for a in axes)
 
 
+_QUATERNION_PATHS = _paths(ORIENTATION, 'xyzw')
 ODOM_PATHS = _paths(POSITION) + _paths(ORIENTATION, 'xyzw') + _paths(LINEAR) + _paths(ANGULAR)
 AIRSPEED_PATHS = _paths('vector')
 ACCEL_PATHS = _paths('accel.linear') + _paths('accel.angular')
 WRENCH_PATHS = _paths('wrench.force') + _paths('wrench.torque')
 
 
+@lru_cache(maxsize=64)
+def _getter(paths: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
+    get = attrgetter(*paths)
+    if len(paths) == 1:
+        return lambda msg: (get(msg),)
+    return get
+
+
 def message_fields(msg: Any, paths: Sequence[str]) -> dict[str, Any]:
     """The values of ``paths`` of one message object, read by attribute."""
-    out = {}
-    for path in paths:
-        obj = msg
-        for part in path.split('.'):
-            obj = getattr(obj, part)
-        out[path] = obj
-    return out
+    keys = tuple(paths)
+    return dict(zip(keys, _getter(keys)(msg), strict=True))
 
 
 def finite(topic: str, values: npt.ArrayLike) -> Arr:
@@ -148,8 +159,7 @@ def odom_fields(x: Arr) -> Fields:
 
 def orientation(values: Values) -> Arr:
     """The odometry's orientation (x, y, z, w) of ``base_link`` in ``runway``, (..., 4)."""
-    return np.stack([np.asarray(values[f'{ORIENTATION}.{a}'], dtype=np.float64)
-                     for a in 'xyzw'], axis=-1)
+    return _stacked(values, _QUATERNION_PATHS)
 
 
 def rigid_state(values: Values) -> Arr:
