@@ -551,9 +551,7 @@ def history_columns(bag: BagData, leg_names: Iterable[str] | None = None,
     if (acc := take(T.ACCEL)) is not None:
         put([f'n{a}_body' for a in 'xyz'], K.accel_body(acc.fields)[:, 0:3])
         put([f'f{a}_flu_mps2' for a in 'xyz'], acc.vector('accel.linear'))
-    struts = take(T.STRUTS)
-    strut = None
-    if struts is not None:
+    if (struts := take(T.STRUTS)) is not None:
         found = tuple(n for n in legs if n in _joint_names(struts))
         strut = _decoded(struts, lambda: K.strut_values(
             _joint_names(struts), {f: _fixed(struts, f) for f in ('position', 'velocity',
