@@ -1,8 +1,9 @@
 """The numerical packages import no ROS module (they run and are tested without ROS).
 
-Walks the syntax tree of every module of core/, wind/, pilot/ and aerodb/ and fails on an
-import of rclpy, a *_msgs package, rosbags, rosidl or builtin_interfaces, naming the file and
-the import. A second test proves the checker catches such an import.
+Walks the syntax tree of every module of core/, wind/, pilot/, aerodb/, interface/, session/
+and study/ and fails on an import of rclpy, a *_msgs package, rosbags, rosidl or
+builtin_interfaces, or of the package's own ROS nodes, naming the file and the import. A
+second test proves the checker catches such an import.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import pytest
 import terminal_sim_ros
 
 FORBIDDEN = ('rclpy', 'rosbags', 'rosidl', 'builtin_interfaces', 'rosgraph_msgs')
-PACKAGES = ('core', 'wind', 'pilot', 'aerodb')
+PACKAGES = ('core', 'wind', 'pilot', 'aerodb', 'interface', 'session', 'study')
 
 
 def ros_imports(source: str) -> list[str]:
@@ -29,7 +30,8 @@ def ros_imports(source: str) -> list[str]:
             names = [node.module]
         for name in names:
             top = name.split('.')[0]
-            if top in FORBIDDEN or top.endswith('_msgs'):
+            if (top in FORBIDDEN or top.endswith('_msgs')
+                    or name.startswith('terminal_sim_ros.nodes')):
                 found.append(name)
     return found
 
@@ -48,3 +50,5 @@ def test_checker_catches_ros_imports() -> None:
     assert ros_imports('import rclpy\nfrom geometry_msgs.msg import Twist\n') == [
         'rclpy', 'geometry_msgs.msg']
     assert ros_imports('import numpy\nfrom terminal_sim_ros.core import model\n') == []
+    assert ros_imports('from terminal_sim_ros.nodes.common import Diagnostics\n') == [
+        'terminal_sim_ros.nodes.common']

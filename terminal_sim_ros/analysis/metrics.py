@@ -214,7 +214,7 @@ def analyze(columns: Columns, leg_names: Sequence[str], point_names: Sequence[st
 
     first = {leg: int(np.argmax(down[k])) for k, leg in enumerate(legs) if down[k].any()}
     gear = {}
-    for k, leg in enumerate(legs):
+    for leg in legs:
         f_long, f_lat = heading_frame_forces(columns, leg)
         iv, il, ia = int(np.argmax(fv[leg])), int(np.argmax(np.abs(f_long))), \
             int(np.argmax(np.abs(f_lat)))

@@ -64,7 +64,7 @@ def air_data(ua: float, va: float, wa: float, rho: float, a_sound: float
     function numba compiles while compiling a fast-math caller otherwise inherits the
     flags) and called, not inlined, by :func:`derivatives`: these are the numbers the
     dynamics node publishes and the wind and autoland nodes rebuild from the messages
-    (:mod:`terminal_sim_ros.nodes.state_decode` calls this same function), so they must not
+    (:mod:`terminal_sim_ros.interface.codecs` calls this same function), so they must not
     depend on how the compiler fused the arithmetic around them.
     """
     vuw2, vt2, vt, alpha, beta = air_velocity(ua, va, wa)

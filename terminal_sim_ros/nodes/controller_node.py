@@ -25,8 +25,8 @@ from typing import TYPE_CHECKING, Any
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.core.errors import TerminalSimError
+from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.nodes import state_decode as D
 from terminal_sim_ros.nodes.common import (
     Diagnostics,

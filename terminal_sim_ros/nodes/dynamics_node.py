@@ -3,7 +3,7 @@
 The node owns simulation time. Every control period (the scenario's
 ``run.control_period_s``, a whole number of integration steps ``run.dt_s``) it publishes the
 state at the period's start, ``/clock`` first, then every state topic of
-:func:`terminal_sim_ros.bag.topics.contract` that the dynamics node publishes, all stamped
+:func:`terminal_sim_ros.interface.topics.contract` that the dynamics node publishes, all stamped
 with the simulation time and serialized by :class:`terminal_sim_ros.bag.messages.MessageEncoder`
 (so live messages are the bytes an offline bag holds); then it advances the integration
 steps of the period holding the command and the wind.
@@ -47,11 +47,12 @@ import numpy as np
 import numpy.typing as npt
 from rclpy.node import Node
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.messages import MessageEncoder, Rows, topic_fields
 from terminal_sim_ros.core.errors import TerminalSimError
+from terminal_sim_ros.interface import frames as C
+from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.interface.commands import REASONS, filter_command
-from terminal_sim_ros.nodes import conversions as C
+from terminal_sim_ros.interface.stamps import stamp_ns
 from terminal_sim_ros.nodes.common import (
     EXIT_FAILED,
     EXIT_OK,
@@ -359,7 +360,7 @@ class DynamicsNode(Node, ManagedNode):
 
     def _now_ns(self) -> int:
         """The current simulation time as a message stamp (ns)."""
-        return int(C.stamp_ns(self.loop.time_s))
+        return int(stamp_ns(self.loop.time_s))
 
     def _start(self) -> None:
         self.started = True

@@ -26,9 +26,9 @@ import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.core.errors import TerminalSimError
-from terminal_sim_ros.nodes import conversions as C
+from terminal_sim_ros.interface import frames as C
+from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.nodes import state_decode as D
 from terminal_sim_ros.nodes.common import (
     Diagnostics,

@@ -101,7 +101,7 @@ def test_main_leg_peaks_match_the_core_within_sampling(run: RunResult,
                                                         both: tuple[Analysis, Analysis]) -> None:
     offline, _ = both
     for leg in ('left', 'right'):
-        core, ours = run.summary['gear'][leg], offline.gear[leg]
+        core, ours = run.summary.to_dict()['gear'][leg], offline.gear[leg]
         assert ours.max_vertical_n <= core['max_vertical_n'] * (1 + 1e-12)
         assert ours.max_abs_longitudinal_n <= core['max_longitudinal_n'] * (1 + 1e-12)
         assert ours.max_abs_lateral_n <= core['max_lateral_n'] * (1 + 1e-12)

@@ -33,9 +33,9 @@ from typing import Any
 
 import pytest
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.nodes.conversions import sec_nanosec
+from terminal_sim_ros.interface import topics as T
+from terminal_sim_ros.interface.stamps import sec_nanosec
 
 from ros_graph_helpers import NodeProcess, wait_until
 

@@ -17,7 +17,7 @@ def test_rclpy_pub_sub_roundtrip() -> None:
     from rclpy.node import Node
     from std_msgs.msg import String
 
-    from terminal_sim_ros.bag.topics import SENSOR_QOS
+    from terminal_sim_ros.interface.topics import SENSOR_QOS
     from terminal_sim_ros.nodes.common import qos_profile
     ctx = rclpy.Context()
     rclpy.init(context=ctx)

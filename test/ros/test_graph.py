@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from terminal_sim_ros.bag import topics as T
+from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.launcher import LaunchOptions, launch
 
 SCENARIO = 'crosswind_8mps'

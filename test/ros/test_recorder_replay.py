@@ -22,10 +22,10 @@ import yaml
 from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.msgdefs import type_hash
 from terminal_sim_ros.bag.offline import BagInfo, write_run_bag
 from terminal_sim_ros.bag.reader import read_bag, read_raw_messages
+from terminal_sim_ros.interface import topics as T
 
 SCENARIO = 'crosswind_8mps'
 PERIOD_NS = 20_000_000            # the scenario's control period: one message per topic

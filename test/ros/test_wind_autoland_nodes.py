@@ -26,11 +26,11 @@ from typing import Any
 
 import numpy as np
 
-from terminal_sim_ros.bag import topics as T
 from terminal_sim_ros.bag.messages import MessageEncoder, Rows, topic_fields
 from terminal_sim_ros.bag.msgdefs import typestore
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.model import derivatives
+from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.nodes.common import qos_profile
 from terminal_sim_ros.runner import RunResult, make_simulation, run_scenario
 from terminal_sim_ros.scenario import load_scenario

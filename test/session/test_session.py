@@ -34,7 +34,7 @@ def _fly_with_message_wind(session: Session, pilot: Autoland) -> None:
     """The wind as the wind node computes it, from the odometry and airspeed fields, and
     the autoland answering each period (what the graph does in lockstep)."""
     from terminal_sim_ros.bag.messages import Rows
-    from terminal_sim_ros.nodes import conversions as C
+    from terminal_sim_ros.interface import frames as C
     from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind, wind_step
     scn = session.scenario
     wp = pack_wind(scn.wind, scn.runway.heading_rad, scn.aircraft.wing_span_m)
