@@ -15,6 +15,7 @@ reference:
   ground_effect_reference_m: [0.08, 0.0, 0.5]
   hb_free_air: 10.0
   longitudinal_pressure: blended
+term_count: 20
 terms:
 - coefficient: CL
   name: CL_basic

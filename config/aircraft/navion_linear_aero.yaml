@@ -15,6 +15,7 @@ reference:
   ground_effect_reference_m: [0.08, 0.0, 0.5]
   hb_free_air: 10.0
   longitudinal_pressure: total
+term_count: 22
 terms:
 - {coefficient: CL, name: CL0, multiplier: one, value: 0.41}
 - {coefficient: CL, name: CL_alpha, multiplier: alpha_rad, value: 4.44}

@@ -25,6 +25,7 @@ reference:
   ground_effect_reference_m: [0.07820446093684053, 0.0, 0.503]
   hb_free_air: 10.0
   longitudinal_pressure: blended
+term_count: 27
 terms:
 - coefficient: CL
   name: CL_basic

@@ -27,7 +27,8 @@ import numpy.typing as npt
 import yaml
 
 from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.core.config import Section, load_versioned
+from terminal_sim_ros.core.config import Section, load_versioned, read_data_bytes
+from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.tables import (
     AXMETA_WIDTH,
     MAX_DIMS,
@@ -280,9 +281,9 @@ def load_aero_database(path: str | Path) -> AeroDatabase:
     immutable database again without parsing: the Navion's lattice database is 0.6 MB of
     YAML, about 0.3 s to parse, and a sweep or a node graph loads its airplane many times."""
     try:
-        digest = hashlib.blake2b(Path(path).read_bytes(), digest_size=16).hexdigest()
+        digest = hashlib.blake2b(read_data_bytes(path), digest_size=16).hexdigest()
         key: tuple[str, str] | None = (os.path.realpath(path), digest)
-    except OSError:
+    except ConfigError:
         key = None                      # load_versioned reports the unreadable file
     if key is not None and key in _LOADED:
         return _LOADED[key]
@@ -290,6 +291,33 @@ def load_aero_database(path: str | Path) -> AeroDatabase:
     if key is not None:
         _LOADED[key] = db
     return db
+
+
+CONTROLS = ('elevator_rad', 'aileron_rad', 'rudder_rad')
+
+AIRPLANE_TERMS = (('CL', None), ('CD', None), ('CY', 'beta_rad'), ('Cl', 'beta_rad'),
+                  ('Cn', 'beta_rad'), ('Cm', 'qhat'), ('Cl', 'phat'), ('Cn', 'rhat'),
+                  ('Cm', 'elevator_rad'), ('Cl', 'aileron_rad'), ('Cn', 'rudder_rad'))
+"""What the database of an airplane (one with a control term) must hold, as (coefficient,
+variable it depends on, None for any): lift and drag, the three sideslip derivatives, the
+three damping derivatives and the three primary controls (Nelson, *Flight Stability and
+Automatic Control*, ch. 2-3). Without them a trim or run is quietly wrong: a file cut after
+its 21st term trims the Navion with sideslip, its yawing moment gone. Databases of bodies
+without controls (the NESC check cases) are not held to it."""
+
+
+def missing_airplane_terms(terms: tuple[AeroTerm, ...]) -> list[str]:
+    """The entries of :data:`AIRPLANE_TERMS` the terms lack, as words ('Cn on rudder_rad');
+    none when no term depends on a control."""
+    def uses(t: AeroTerm, var: str) -> bool:
+        return t.multiplier == var or var in t.table.axes
+    if not any(uses(t, c) for t in terms for c in CONTROLS):
+        return []
+    out = []
+    for coef, var in AIRPLANE_TERMS:
+        if not any(t.coefficient == coef and (var is None or uses(t, var)) for t in terms):
+            out.append(coef if var is None else f'{coef} on {var}')
+    return out
 
 
 def _read_aero_database(path: str | Path) -> AeroDatabase:
@@ -313,9 +341,17 @@ def _read_aero_database(path: str | Path) -> AeroDatabase:
                                           choices=LONGITUDINAL_PRESSURE),
     )
     ref.done()
+    declared = sec.get_int('term_count', min_value=1) if sec.has('term_count') else None
     terms = tuple(_read_term(s) for s in sec.sections('terms'))
     if not terms:
         raise sec.error('terms', 'a database needs at least one term')
+    if declared is not None and declared != len(terms):
+        raise sec.error('terms', f'{len(terms)} terms where term_count says {declared}: the '
+                        'file is incomplete')
+    missing = missing_airplane_terms(terms)
+    if missing:
+        raise sec.error('terms', "incomplete for an airplane (it has control terms): no term "
+                        f"of {', '.join(missing)}")
     names = [t.name for t in terms]
     for i, n in enumerate(names):
         if names.index(n) != i:
@@ -348,6 +384,7 @@ def aero_database_to_yaml(db: AeroDatabase) -> str:
             'hb_free_air': db.reference.hb_free_air,
             'longitudinal_pressure': db.reference.longitudinal_pressure,
         },
+        'term_count': len(db.terms),
         'terms': [],
     }
     for t in db.terms:

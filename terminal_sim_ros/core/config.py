@@ -1,16 +1,29 @@
 """Validated reading of YAML data files.
 
-All data files of the product (aircraft, aero databases, scenarios, sweeps, wind and pilot
-settings) are read through :class:`Section`, which walks a mapping, keeps the dotted key
-path and the file name, and turns every problem (missing key, unknown key, wrong type, NaN,
-value out of range) into a :class:`~terminal_sim_ros.core.errors.ConfigError` that names the
-file and the key. Unknown keys are an error, so a typo never silently falls back to a default.
+All data files of the product (aircraft, aero databases, geometries, scenarios, sweeps, wind
+and pilot settings) are read through :func:`load_yaml` and :class:`Section`. The reader takes
+a file whole or refuses it with one :class:`~terminal_sim_ros.core.errors.ConfigError` line
+that names the file:
+
+- at most :data:`MAX_FILE_BYTES` bytes, a regular file, UTF-8 text (the offset of the first
+  byte that is not);
+- YAML aliases are read, but the tree they expand to has at most :data:`MAX_EXPANDED_NODES`
+  nodes and :data:`MAX_DEPTH` levels, and no alias may contain itself (a few kB of nested
+  aliases would otherwise ask gigabytes of whoever walks the tree);
+- a key given twice in one mapping is an error naming both lines (YAML would keep the last).
+
+:class:`Section` then walks a mapping, keeps the dotted key path and the file name, and turns
+every problem (missing key, unknown key, wrong type, NaN, value out of range) into a
+ConfigError that names the file and the key. Unknown keys are an error, so a typo never
+silently falls back to a default.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -25,23 +38,133 @@ _MISSING = object()
 _LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)   # the C loader where libyaml exists
 _NUMBER = re.compile(r'[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?')
 
+MAX_FILE_BYTES = 16 * 1024 * 1024
+"""Largest data file read (16 MiB): the largest shipped file, the Navion's lattice database
+(config/aircraft/navion_vlm_aero.yaml), is 0.66 MB, 11,500 lines."""
+
+MAX_EXPANDED_NODES = 2_000_000
+"""Most YAML nodes (scalars, lists, mappings) a file may hold with every alias expanded: 33
+times the 60,000 of the lattice database, far below what a 16 MiB file of plain nodes has."""
+
+MAX_DEPTH = 64
+"""Deepest nesting of lists and mappings in a data file (the shipped files nest 6 deep)."""
+
+
+def read_data_bytes(path: str | Path) -> bytes:
+    """The bytes of a data file, refused with a ConfigError if it is not a regular file or is
+    larger than :data:`MAX_FILE_BYTES`."""
+    source = str(path)
+    try:
+        with open(path, 'rb') as f:
+            info = os.fstat(f.fileno())
+            if not stat.S_ISREG(info.st_mode):
+                raise ConfigError(source, '', 'not a regular file')
+            data = f.read(MAX_FILE_BYTES + 1)
+    except OSError as err:
+        raise ConfigError(source, '', f'cannot read file ({err.strerror})') from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ConfigError(source, '', f'larger than the {MAX_FILE_BYTES // 2**20} MiB a data '
+                          'file may have')
+    return data
+
+
+def decode_text(source: str, data: bytes) -> str:
+    """``data`` as UTF-8 text, or a ConfigError naming the first bad byte's offset and line."""
+    try:
+        return data.decode('utf-8')
+    except UnicodeDecodeError as err:
+        line = data.count(b'\n', 0, err.start) + 1
+        raise ConfigError(source, '', f'not UTF-8 text: byte 0x{data[err.start]:02x} at offset '
+                          f'{err.start} (line {line})') from None
+
 
 def load_yaml(path: str | Path) -> Section:
     """Read a YAML file whose top level is a mapping and return it as a :class:`Section`."""
     source = str(path)
-    try:
-        text = Path(path).read_text(encoding='utf-8')
-    except OSError as err:
-        raise ConfigError(source, '', f'cannot read file ({err.strerror})') from None
-    try:
-        data = yaml.load(text, Loader=_LOADER)
-    except yaml.YAMLError as err:
-        mark = getattr(err, 'problem_mark', None)
-        where = f' at line {mark.line + 1}' if mark is not None else ''
-        raise ConfigError(source, '', f'not valid YAML{where}') from None
+    data = parse_yaml(source, decode_text(source, read_data_bytes(path)))
     if not isinstance(data, Mapping):
         raise ConfigError(source, '', 'the top level must be a mapping of keys')
     return Section(data, source, '')
+
+
+def _line(node: yaml.Node) -> int:
+    return int(node.start_mark.line) + 1
+
+
+def _check_tree(source: str, root: yaml.Node) -> None:
+    """Refuse self-containing aliases, a tree too large once aliases are expanded, nesting
+    deeper than :data:`MAX_DEPTH` and keys given twice in a mapping (iterative: a deep file
+    must not exhaust the interpreter's stack)."""
+    size: dict[int, int] = {}           # expanded size of each finished node, by id
+    on_path: set[int] = set()
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    while stack:
+        node, finished = stack.pop()
+        nid = id(node)
+        if finished:
+            on_path.discard(nid)
+            children = _children(node)
+            total = 1 + sum(size[id(c)] for c in children)
+            if total > MAX_EXPANDED_NODES:
+                raise ConfigError(source, '', f'the YAML aliases expand to more than '
+                                  f'{MAX_EXPANDED_NODES:,} nodes (at line {_line(node)})')
+            size[nid] = total
+            continue
+        if nid in size:
+            continue
+        if nid in on_path:
+            raise ConfigError(source, '', f'a YAML alias contains itself (line {_line(node)})')
+        if len(on_path) >= MAX_DEPTH:
+            raise ConfigError(source, '', f'nested deeper than {MAX_DEPTH} levels (line '
+                              f'{_line(node)})')
+        if isinstance(node, yaml.MappingNode):
+            _check_keys(source, node)
+        on_path.add(nid)
+        stack.append((node, True))
+        stack.extend((c, False) for c in _children(node) if id(c) not in size)
+
+
+def _children(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    return []
+
+
+def _check_keys(source: str, node: yaml.MappingNode) -> None:
+    first: dict[tuple[str, str], int] = {}
+    for key, _ in node.value:
+        if not isinstance(key, yaml.ScalarNode) or key.tag == 'tag:yaml.org,2002:merge':
+            continue
+        ident = (key.tag, key.value)
+        if ident in first:
+            raise ConfigError(source, str(key.value), f'key given twice (lines '
+                              f'{first[ident]} and {_line(key)})')
+        first[ident] = _line(key)
+
+
+def parse_yaml(source: str, text: str) -> Any:
+    """The data of one YAML document, checked by the rules of this module; ``source`` names
+    the text in errors."""
+    loader = _LOADER(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_tree(source, node)
+        return loader.construct_document(node)
+    except yaml.YAMLError as err:
+        mark = getattr(err, 'problem_mark', None)
+        where = f' at line {mark.line + 1}' if mark is not None else ''
+        problem = getattr(err, 'problem', None)
+        why = f' ({problem})' if problem else ''
+        raise ConfigError(source, '', f'not valid YAML{where}{why}') from None
+    except (ValueError, TypeError, OverflowError, RecursionError) as err:
+        # a tagged scalar the constructor cannot make (e.g. !!timestamp 2020-13-45)
+        raise ConfigError(source, '', f'not valid YAML ({err})') from None
+    finally:
+        loader.dispose()
 
 
 def load_versioned(path: str | Path, schema_version: int) -> Section:
