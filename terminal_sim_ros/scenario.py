@@ -18,6 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core import limits as LIM
 from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions, load_aircraft, resolve_data_file
 from terminal_sim_ros.core.config import Section, load_versioned
 from terminal_sim_ros.core.errors import ConfigError
@@ -151,8 +152,9 @@ def _read_flight(sec: Section) -> FlightStart:
         airspeed_mps=sec.get_float('airspeed_mps', min_value=10.0, max_value=120.0),
         gamma_rad=sec.get_float('gamma_deg', min_value=-15.0, max_value=15.0) * DEG,
         flap_rad=sec.get_float('flap_deg', 0.0, min_value=0.0, max_value=60.0) * DEG,
-        x_m=sec.get_float('x_m'),
-        y_m=sec.get_float('y_m', 0.0),
+        x_m=sec.get_float('x_m', min_value=-LIM.MAX_POSITION_M, max_value=LIM.MAX_POSITION_M),
+        y_m=sec.get_float('y_m', 0.0, min_value=-LIM.MAX_POSITION_M,
+                          max_value=LIM.MAX_POSITION_M),
         technique=sec.get_str('technique', 'wing_low', choices=('wing_low', 'crab')),
     )
     sec.done()
@@ -161,8 +163,10 @@ def _read_flight(sec: Section) -> FlightStart:
 
 def _read_ground(sec: Section) -> GroundStart:
     start = GroundStart(
-        x_m=sec.get_float('x_m', 0.0),
-        y_m=sec.get_float('y_m', 0.0),
+        x_m=sec.get_float('x_m', 0.0, min_value=-LIM.MAX_POSITION_M,
+                          max_value=LIM.MAX_POSITION_M),
+        y_m=sec.get_float('y_m', 0.0, min_value=-LIM.MAX_POSITION_M,
+                          max_value=LIM.MAX_POSITION_M),
         heading_rad=sec.get_float('heading_deg', 0.0, min_value=-180.0, max_value=180.0) * DEG,
         flap_rad=sec.get_float('flap_deg', 0.0, min_value=0.0, max_value=60.0) * DEG,
         throttle=sec.get_float('throttle', 0.0, min_value=0.0, max_value=1.0),
@@ -184,8 +188,9 @@ def load_scenario(path_or_name: str | Path) -> Scenario:
     runway = Runway(
         heading_rad=rw.get_float('heading_deg', 0.0, min_value=0.0, max_value=360.0) * DEG,
         elevation_m=rw.get_float('elevation_m', 0.0, min_value=-500.0, max_value=5000.0),
-        length_m=rw.get_float('length_m', 1500.0, positive=True),
-        width_m=rw.get_float('width_m', 30.0, positive=True),
+        length_m=rw.get_float('length_m', 1500.0, positive=True,
+                              max_value=LIM.MAX_RUNWAY_LENGTH_M),
+        width_m=rw.get_float('width_m', 30.0, positive=True, max_value=LIM.MAX_RUNWAY_WIDTH_M),
     )
     rw.done()
     options = replace(_read_options(sec.get_section('model', {})),
@@ -204,8 +209,9 @@ def load_scenario(path_or_name: str | Path) -> Scenario:
     ctl.done()
     rs = sec.get_section('run', {})
     run = RunSettings(
-        dt_s=rs.get_float('dt_s', 0.005, min_value=1e-4, max_value=0.05),
-        duration_s=rs.get_float('duration_s', 60.0, positive=True, max_value=3600.0),
+        dt_s=rs.get_float('dt_s', 0.005, min_value=LIM.MIN_DT_S, max_value=LIM.MAX_DT_S),
+        duration_s=rs.get_float('duration_s', 60.0, positive=True,
+                                max_value=LIM.MAX_DURATION_S),
         stop_hold_s=rs.get_float('stop_hold_s', -1.0, min_value=-1.0),
         control_period_s=(rs.get_float('control_period_s', 0.02, min_value=1e-4,
                                        max_value=0.1)

@@ -21,6 +21,7 @@ import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import LONGITUDINAL_PRESSURE, AeroDatabase, load_aero_database
+from terminal_sim_ros.core import limits as LIM
 from terminal_sim_ros.core.config import Section, load_versioned
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.tables import Table
@@ -265,11 +266,14 @@ def load_aircraft(path_or_name: str | Path, aero: str | Path | None = None) -> A
     chord = geo.get_float('mean_chord_m', positive=True)
     geo.done()
     mass = sec.get_section('mass')
-    mass_kg = mass.get_float('mass_kg', positive=True)
+    mass_kg = mass.get_float('mass_kg', min_value=LIM.MIN_MASS_KG, max_value=LIM.MAX_MASS_KG)
     inertia = mass.get_section('inertia_kgm2')
-    ixx = inertia.get_float('xx', positive=True)
-    iyy = inertia.get_float('yy', positive=True)
-    izz = inertia.get_float('zz', positive=True)
+    ixx = inertia.get_float('xx', min_value=LIM.MIN_INERTIA_KGM2,
+                              max_value=LIM.MAX_INERTIA_KGM2)
+    iyy = inertia.get_float('yy', min_value=LIM.MIN_INERTIA_KGM2,
+                              max_value=LIM.MAX_INERTIA_KGM2)
+    izz = inertia.get_float('zz', min_value=LIM.MIN_INERTIA_KGM2,
+                              max_value=LIM.MAX_INERTIA_KGM2)
     ixz = inertia.get_float('xz', 0.0)
     inertia.done()
     mass.done()

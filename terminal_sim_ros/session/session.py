@@ -30,6 +30,7 @@ import numpy.typing as npt
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.errors import ConfigError, NumericalError, TerminalSimError
 from terminal_sim_ros.core.integrator import step
+from terminal_sim_ros.core.limits import check_history
 from terminal_sim_ros.core.metrics import summarize, summary_outputs
 from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.simulation import History, Simulation
@@ -152,6 +153,7 @@ class Session:
                             if summary_only else np.zeros(0, dtype=np.int64))
         width = (1 + len(sim.x) + len(self.ycols) if summary_only
                  else sim.history_width() + L.N_ACT)
+        check_history(scn.source, self.n_steps + 1, width)     # before allocating it
         # the period-by-period buffer (pages are only touched as rows are written); run()
         # takes the thread's reused buffer instead
         self.hist = np.zeros((self.n_steps + 1, width))

@@ -45,6 +45,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from terminal_sim_ros.core.config import Section
+from terminal_sim_ros.core.limits import MAX_SWEEP_CASES
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.scenario import FlightStart, Scenario
 from terminal_sim_ros.study import grid
@@ -190,7 +191,7 @@ def _dist(sec: Section, key: str, param: str, default: float | None = None) -> D
 def load_monte_carlo(sec: Section, *, name: str, source: str, description: str,
                      base_scenario: str, start_technique: str) -> MonteCarloSpec:
     """The Monte Carlo part of a sweep file (``sec`` is the whole file; calls ``done``)."""
-    samples = sec.get_int('samples', min_value=1, max_value=1_000_000)
+    samples = sec.get_int('samples', min_value=1, max_value=MAX_SWEEP_CASES)
     seed = sec.get_int('seed', min_value=0, max_value=2**63 - 1)
     threshold = sec.get_float('threshold_m', min_value=-20.0, max_value=20.0)
     dists: dict[str, Distribution] = {}

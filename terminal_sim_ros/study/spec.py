@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 from terminal_sim_ros.core.aircraft import resolve_data_file
 from terminal_sim_ros.core.config import Section, load_versioned
+from terminal_sim_ros.core.limits import check_sweep_cases
 from terminal_sim_ros.core.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -101,6 +102,7 @@ def load_sweep(path_or_name: str | Path) -> SweepSpec | MonteCarloSpec:
     speeds = _axis(grid, 'approach_speed_mps', min_value=10.0, max_value=120.0)
     crosswinds = _axis(grid, 'crosswind_mps', min_value=0.0, max_value=40.0)
     grid.done()
+    check_sweep_cases(str(path), 'grid', len(speeds) * len(crosswinds))
     sec.done()
     return SweepSpec(name, str(path), description, str(base.resolve()), technique, from_rad,
                      speeds, crosswinds)
