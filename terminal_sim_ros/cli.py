@@ -54,7 +54,8 @@ def _finite(value: str) -> float:
 def _write_csv(path: Path, columns: dict[str, Any]) -> None:
     names = list(columns)
     rows = zip(*(columns[n] for n in names))
-    with path.open('w', newline='', encoding='utf-8') as f:
+    from terminal_sim_ros.io_atomic import atomic_open
+    with atomic_open(path, 'w', newline='') as f:
         w = csv.writer(f)
         w.writerow(names)
         for row in rows:

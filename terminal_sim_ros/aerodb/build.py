@@ -57,6 +57,7 @@ from terminal_sim_ros.aerodb.vlm import (
 from terminal_sim_ros.blas import one_blas_thread
 from terminal_sim_ros.core.aero import AeroDatabase, AeroReference, AeroTerm, aero_database_to_yaml
 from terminal_sim_ros.core.tables import Table
+from terminal_sim_ros.io_atomic import write_text
 
 FArr = npt.NDArray[np.float64]
 Progress = Callable[[int, int], None]
@@ -534,7 +535,7 @@ def build_database(geom: Geometry, jobs: int = 1, progress: Progress | None = No
 
 def write_database(db: AeroDatabase, path: str | Path) -> None:
     """Write a database file with the generated-file header."""
-    Path(path).write_text(HEADER + aero_database_to_yaml(db), encoding='utf-8')
+    write_text(path, HEADER + aero_database_to_yaml(db))
 
 
 def default_jobs() -> int:

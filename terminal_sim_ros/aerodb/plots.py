@@ -16,6 +16,7 @@ import numpy as np
 
 from terminal_sim_ros.aerodb.report import DatabaseView, trim
 from terminal_sim_ros.core.aero import AeroDatabase
+from terminal_sim_ros.io_atomic import write_with
 
 DEG = math.pi / 180.0
 HB_PLOT = np.array([0.07, 0.085, 0.1, 0.125, 0.15, 0.175, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75,
@@ -49,7 +50,7 @@ def plot_database(db: AeroDatabase, out_dir: Path) -> list[Path]:
     def save(fig: object, name: str) -> None:
         path = out_dir / name
         fig.tight_layout()              # type: ignore[attr-defined]
-        fig.savefig(path, dpi=110)      # type: ignore[attr-defined]
+        write_with(path, lambda tmp: fig.savefig(tmp, dpi=110))  # type: ignore[attr-defined]
         plt.close(fig)                  # type: ignore[arg-type]
         files.append(path)
 

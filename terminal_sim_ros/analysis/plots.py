@@ -14,6 +14,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from terminal_sim_ros.io_atomic import write_with
+
 Columns = Mapping[str, npt.NDArray[Any]]
 
 
@@ -35,7 +37,7 @@ def write_plots(columns: Columns, leg_names: Sequence[str], point_names: Sequenc
     def save(fig: Any, name: str) -> None:
         path = out / name
         fig.tight_layout()
-        fig.savefig(path, dpi=100)
+        write_with(path, lambda tmp: fig.savefig(tmp, dpi=100))
         plt.close(fig)
         written.append(path)
 

@@ -43,6 +43,7 @@ import numpy.typing as npt
 
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.core.units import G0_MPS2
+from terminal_sim_ros.io_atomic import atomic_open, write_with
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -158,7 +159,7 @@ def _pyplot() -> Any:
 def _save(fig: Any, path: Path) -> Path:
     plt = _pyplot()
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    write_with(path, lambda tmp: fig.savefig(tmp, dpi=110))
     plt.close(fig)
     return path
 
@@ -444,7 +445,7 @@ def _sweep_numbers(worst: dict[str, Any] | None, table: pd.DataFrame) -> list[Nu
 
 def write_numbers(numbers: Sequence[Number], path: Path) -> Path:
     """``numbers.csv``: one row per number (figure, run, quantity, value, unit)."""
-    with path.open('w', newline='', encoding='utf-8') as f:
+    with atomic_open(path, 'w', newline='') as f:
         w = csv.writer(f)
         w.writerow(NUMBER_COLUMNS)
         for n in numbers:

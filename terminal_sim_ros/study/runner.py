@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
 import time
 import uuid
@@ -33,6 +32,7 @@ from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
 from terminal_sim_ros.blas import one_blas_thread
+from terminal_sim_ros.io_atomic import write_text, write_with
 from terminal_sim_ros.study import grid, monte_carlo
 from terminal_sim_ros.study.errors import SweepError
 from terminal_sim_ros.study.grid import COLUMNS, Case, Row
@@ -139,12 +139,8 @@ def read_results(out_dir: str | Path, columns: tuple[str, ...] = COLUMNS
 
 
 def _write(table: pd.DataFrame, parquet: Path, csv: Path) -> None:
-    tmp = parquet.with_name(parquet.name + '.tmp')
-    table.to_parquet(tmp, index=False)
-    os.replace(tmp, parquet)
-    tmp = csv.with_name(csv.name + '.tmp')
-    table.to_csv(tmp, index=False)
-    os.replace(tmp, csv)
+    write_with(parquet, lambda tmp: table.to_parquet(tmp, index=False))
+    write_with(csv, lambda tmp: table.to_csv(tmp, index=False))
 
 
 BAR_WIDTH = 30
@@ -278,9 +274,7 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
     summary = None
     if isinstance(spec, MonteCarloSpec):
         summary = monte_carlo.summarize(spec, table)
-        tmp = out / (SUMMARY_NAME + '.tmp')
-        tmp.write_text(json.dumps(summary, indent=2, allow_nan=True) + '\n')
-        os.replace(tmp, out / SUMMARY_NAME)
+        write_text(out / SUMMARY_NAME, json.dumps(summary, indent=2, allow_nan=True) + '\n')
     return SweepResult(table, len(todo), reused, parquet, csv, time.perf_counter() - t0,
                        summary, state['start_s'])
 
