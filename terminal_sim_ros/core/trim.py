@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -36,6 +37,7 @@ from scipy.optimize import least_squares
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import AeroArrays
 from terminal_sim_ros.core.aircraft import Aircraft, ModelOptions
+from terminal_sim_ros.core.atmosphere import isa
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.simulation import Simulation
@@ -142,10 +144,8 @@ def _newton_flight(z: Arr, lo: Arr, hi: Arr, base_x: Arr, base_act: Arr, env: Ar
     for i in range(n):
         norm += r[i] * r[i]
     for _ in range(max_iter):
-        worst = 0.0
-        for i in range(n):
-            worst = max(worst, abs(r[i]))
-        if not worst > tol:      # converged (NaN falls through to the iterations' end)
+        worst = _largest(r)
+        if worst <= tol:         # converged (a NaN residual is inf, never converged)
             return worst
         for j in range(n):
             h = 1e-7 * max(1.0, abs(z[j]))
@@ -182,10 +182,44 @@ def _newton_flight(z: Arr, lo: Arr, hi: Arr, base_x: Arr, base_act: Arr, env: Ar
             z[i] = z_try[i]
             r[i] = r_try[i]
         norm = norm_try
+    return _largest(r)
+
+
+@njit(cache=True)
+def _largest(r: Arr) -> float:
+    """The largest absolute residual, inf if any is NaN (``max`` would drop a NaN: a trim
+    whose residuals were all NaN was taken as converged at its initial guess)."""
     worst = 0.0
-    for i in range(n):
-        worst = max(worst, abs(r[i]))
-    return worst if worst == worst else math.inf
+    for i in range(r.shape[0]):
+        if not abs(r[i]) <= worst:
+            worst = abs(r[i]) if r[i] == r[i] else math.inf
+    return worst
+
+
+def _condition(airspeed_mps: float, height_m: float) -> str:
+    return f'no trim at {airspeed_mps:.4g} m/s, {height_m:.4g} m'
+
+
+def _solve(what: str, fun: Any, z0: Arr, lo: Arr, hi: Arr, **kw: Any) -> Any:
+    """scipy's bounded least squares from ``z0`` (moved inside the bounds), a TrimError
+    naming ``what`` where it cannot start (residuals not finite at the start)."""
+    try:
+        return least_squares(fun, np.clip(z0, lo, hi), bounds=(lo, hi), **kw)
+    except ValueError as err:
+        raise TrimError(f'{what}: the solver cannot start ({err})') from None
+
+
+def _all_finite(*arrays: Arr) -> bool:
+    return all(bool(np.all(np.isfinite(a))) for a in arrays)
+
+
+MAX_GAMMA_RAD = math.radians(30.0)
+"""Steepest flight-path angle the flight trim solves (its pitch bounds are -0.5 to 0.6 rad;
+a landing approach is 3 deg)."""
+
+MIN_DENSITY_KG_M3 = 1.0e-3
+"""Thinnest air the flight trim tries (48 km in the standard atmosphere; a light airplane's
+ceiling is below 7 km, 0.59 kg/m^3): above, the density is 0 and every residual NaN."""
 
 
 class TrimError(TerminalSimError):
@@ -242,8 +276,22 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
     """
     if technique not in ('wing_low', 'crab'):
         raise ValueError(f'unknown technique {technique!r}')
-    if not airspeed_mps > 0.0:
-        raise TrimError(f'airspeed must be positive, got {airspeed_mps}')
+    if not (airspeed_mps > 0.0 and math.isfinite(airspeed_mps)):
+        raise TrimError(f'airspeed must be a positive number, got {airspeed_mps}')
+    where = _condition(airspeed_mps, height_m)
+    if not abs(gamma_rad) <= MAX_GAMMA_RAD:
+        raise TrimError(f'{where}: flight-path angle {math.degrees(gamma_rad):.4g} deg is beyond '
+                        f'the +-{math.degrees(MAX_GAMMA_RAD):.0f} deg the trim solves')
+    flap = ac.actuators['flap']
+    if not flap.min_value - 1e-9 <= flap_rad <= flap.max_value + 1e-9:
+        raise TrimError(f'{where}: flap {math.degrees(flap_rad):.4g} deg is outside its limits '
+                        f'[{math.degrees(flap.min_value):.4g}, {math.degrees(flap.max_value):.4g}]'
+                        ' deg')
+    rho = isa(opt.runway_elevation_m + height_m, opt.dt_isa_k)[2]
+    rho = rho if math.isfinite(rho) else 0.0   # beyond what the layers extend to
+    if not (math.isfinite(rho) and rho >= MIN_DENSITY_KG_M3):
+        raise TrimError(f'{where}: air density {rho:.3g} kg/m^3 (below {MIN_DENSITY_KG_M3:g}, '
+                        'no lift to fly on)')
     sim = _blank_sim(ac, opt)
     env = np.zeros(L.N_ENV)
     env[0:3] = wind_rwy_mps
@@ -287,15 +335,17 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
     res = _newton_flight(z, lo, hi, base_x, act, env, sim.p, sim.aero_arrays, gamma_rad,
                          airspeed_mps, wing_low, 1e-12, 50, yw)
     if not res <= 1e-12:
-        sol = least_squares(residual, z0, bounds=(lo, hi), xtol=1e-14, ftol=1e-14,
-                            gtol=1e-14, max_nfev=2000)
+        sol = _solve(where, residual, z0, lo, hi, xtol=1e-14, ftol=1e-14, gtol=1e-14,
+                     max_nfev=2000)
         z = sol.x
-        res = float(np.max(np.abs(sol.fun)))
+        res = _largest(np.asarray(sol.fun, dtype=np.float64))
     x, a = unpack(z)
-    if res > 1e-6:
+    if not res <= 1e-6:
         raise TrimError(f'no trim at {airspeed_mps:.1f} m/s, gamma {math.degrees(gamma_rad):.1f}'
                         f' deg, flap {math.degrees(flap_rad):.0f} deg (residual {res:.2e})')
     _, y = _eval(sim, x, a, env)
+    if not _all_finite(z, x, a, y):
+        raise TrimError(f'{where}: the trimmed state is not finite')
     for k, name in ((L.A_ELEVATOR_RAD, 'elevator'), (L.A_AILERON_RAD, 'aileron'),
                     (L.A_RUDDER_RAD, 'rudder'), (L.A_THROTTLE, 'throttle')):
         lim = ac.actuators[name]
@@ -389,12 +439,12 @@ def trim_on_ground(ac: Aircraft, opt: ModelOptions, *, act: Arr | None = None,
         rhs = np.array([0.02 - (leg.contact_point_m[2] + frac * leg.stroke_m * leg.strut_axis[2])
                         for leg in ac.legs])
         z0 = np.clip(np.linalg.lstsq(rows, rhs, rcond=None)[0], lo + 1e-9, hi - 1e-9)
-        sol = least_squares(residual, z0, bounds=(lo, hi), xtol=1e-15, ftol=1e-15,
-                            gtol=1e-15, max_nfev=2000)
-        res = float(np.max(np.abs(sol.fun)))
+        sol = _solve('no rest on the gear', residual, z0, lo, hi, xtol=1e-15, ftol=1e-15,
+                     gtol=1e-15, max_nfev=2000)
+        res = _largest(np.asarray(sol.fun, dtype=np.float64))
         if res < 1e-7:
             break
-    if res > 1e-7:
+    if not res <= 1e-7:
         raise TrimError(f'no static equilibrium on the gear (residual {res:.2e})')
     # then the friction that holds the airplane against thrust, wind and weathervaning
     # (in units of mu: the spring part of the tire force over the normal force)
@@ -406,13 +456,16 @@ def trim_on_ground(ac: Aircraft, opt: ModelOptions, *, act: Arr | None = None,
     lo2 = np.concatenate((lo, np.ravel([(-cx, -cy) for cx, cy in caps])))
     hi2 = np.concatenate((hi, np.ravel(caps)))
     z1 = np.concatenate((sol.x, np.zeros(2 * n_legs)))
-    sol2 = least_squares(residual, z1, bounds=(lo2, hi2), xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                         max_nfev=2000)
-    prim = np.abs(sol2.fun[:6])
-    if float(np.max(prim)) > 1e-5:
+    sol2 = _solve('no rest on the gear', residual, z1, lo2, hi2, xtol=1e-15, ftol=1e-15,
+                  gtol=1e-15, max_nfev=2000)
+    prim = _largest(np.asarray(sol2.fun[:6], dtype=np.float64))
+    if not prim <= 1e-5:
         raise TrimError('the brakes and tires cannot hold the airplane at rest (residual '
-                        f'{float(np.max(prim)):.2e}): it would roll or slide')
-    return unpack(sol2.x)
+                        f'{prim:.2e}): it would roll or slide')
+    x_rest = unpack(sol2.x)
+    if not _all_finite(x_rest):
+        raise TrimError('no rest on the gear: the state at rest is not finite')
+    return x_rest
 
 
 @dataclass(frozen=True, slots=True)
@@ -458,6 +511,9 @@ def _mode(name: str, lam: complex) -> Mode:
 def modes(ac: Aircraft, opt: ModelOptions, trim: TrimResult) -> tuple[Mode, ...]:
     """Short period, phugoid, Dutch roll, roll and spiral modes at a trim point."""
     jac = jacobian(ac, opt, trim)
+    if not _all_finite(jac):
+        raise TrimError(f'no modes at {trim.airspeed_mps:.4g} m/s, {-trim.x[2]:.4g} m: the '
+                        'linearized model is not finite')
     lon = np.linalg.eigvals(jac[np.ix_(LONGITUDINAL, LONGITUDINAL)])
     lat = np.linalg.eigvals(jac[np.ix_(LATERAL, LATERAL)])
     out: list[Mode] = []
