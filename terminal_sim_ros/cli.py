@@ -14,13 +14,15 @@ import csv
 import json
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+from terminal_sim_ros.core import limits as LIM
 from terminal_sim_ros.core.errors import TerminalSimError
 
 EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -39,6 +41,16 @@ def _positive(value: str) -> float:
     if not (number > 0.0 and math.isfinite(number)):
         raise argparse.ArgumentTypeError(f'must be a positive number: {value!r}')
     return number
+
+
+def _in_range(lo: float, hi: float) -> Callable[[str], float]:
+    """An argparse type: a number in [lo, hi] (the bounds of core/limits.py)."""
+    def parse(value: str) -> float:
+        number = _finite(value)
+        if not lo <= number <= hi:
+            raise argparse.ArgumentTypeError(f'must be between {lo:g} and {hi:g}: {value!r}')
+        return number
+    return parse
 
 
 def _finite(value: str) -> float:
@@ -184,6 +196,8 @@ def _workers(value: str) -> int:
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from terminal_sim_ros.study import load_sweep, run_sweep
     spec = load_sweep(args.spec)
+    args.kept_on_interrupt = ('the cases finished so far are in '
+                             f'{Path(args.out) / "results.parquet"}')
     res = run_sweep(spec, args.out, scheduler=args.scheduler, workers=args.workers,
                     start_method=args.start_method)
     t = res.table
@@ -247,9 +261,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser('sim', help='run a scenario offline', description='Run a scenario '
                        'offline (no ROS) and print its summary.')
     p.add_argument('scenario', help='scenario name (config/scenarios) or YAML file')
-    p.add_argument('--dt-s', type=_positive, default=None, help='step (default: scenario)')
-    p.add_argument('--duration-s', type=_positive, default=None,
-                   help='simulated time (default: scenario)')
+    p.add_argument('--dt-s', type=_in_range(LIM.MIN_DT_S, LIM.MAX_DT_S), default=None,
+                   help='step (default: scenario)')
+    p.add_argument('--duration-s', type=_in_range(LIM.MIN_DT_S, LIM.MAX_DURATION_S),
+                   default=None, help='simulated time (default: scenario)')
     p.add_argument('--csv', default=None, help='write the time history to this CSV file')
     p.add_argument('--json', action='store_true', help='print the summary as JSON')
     p.add_argument('--bag', default=None, metavar='OUT',
@@ -304,7 +319,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help='a finished grid sweep (results.parquet from terminal-sim sweep '
                    '--out DIR); default: run config/sweeps/wingtip_clearance.yaml into '
                    'OUT/sweep')
-    p.add_argument('--dt-s', type=_positive, default=None,
+    p.add_argument('--dt-s', type=_in_range(LIM.MIN_DT_S, LIM.MAX_DT_S), default=None,
                    help='step of the offline runs (default: scenario)')
     p.add_argument('--workers', type=_workers, default=2, metavar='N',
                    help='worker processes when the sweep runs here (default 2)')
@@ -313,18 +328,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``terminal-sim``."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Entry point of ``terminal-sim``: one line and exit code 2 for a bad argument or file,
+    one line and 130 (128 + SIGINT, the shell's code) for Ctrl-C."""
+    args = argparse.Namespace()
     try:
+        args = build_parser().parse_args(argv)
         return int(args.func(args))
+    except KeyboardInterrupt:
+        kept = getattr(args, 'kept_on_interrupt', '')
+        sys.stderr.write(f'terminal-sim: interrupted{"; " + kept if kept else ""}\n')
+        return EXIT_INTERRUPTED
     except TerminalSimError as err:
         sys.stderr.write(f'terminal-sim: error: {err}\n')
         return EXIT_USAGE
     except BrokenPipeError:
         return 0
     except OSError as err:
-        sys.stderr.write(f'terminal-sim: error: {err.strerror}: {err.filename}\n')
+        what = f'{err.filename}: {err.strerror}' if err.filename else (err.strerror or str(err))
+        sys.stderr.write(f'terminal-sim: error: {what}\n')
         return EXIT_USAGE
 
 

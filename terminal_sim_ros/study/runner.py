@@ -22,6 +22,7 @@ about 10 ms).
 from __future__ import annotations
 
 import json
+import logging
 import math
 import sys
 import time
@@ -400,6 +401,11 @@ def _run_dask(todo: list[Case], finish: Any, run_case: Any, *, scheduler: str | 
                 rows = [fail(case, f'{type(err).__name__}: {err}') for case in by_key[fut.key]]
             for row in rows:
                 finish(row)
+    except KeyboardInterrupt:
+        # Ctrl-C on a terminal reached the workers too: Dask's warnings about stopping them
+        # would bury the command's one line
+        logging.getLogger('distributed').setLevel(logging.CRITICAL)
+        raise
     finally:
         client.close()
         if cluster is not None:
