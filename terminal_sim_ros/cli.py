@@ -204,10 +204,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     ok = t[t['status'] == 'ok']
     print(f'sweep {spec.name}: {len(t)} cases, {len(ok)} ok, {len(t) - len(ok)} failed; '
           f'{res.ran} run now, {res.reused} reused ({res.wall_s:.1f} s wall)')
-    if len(ok):
-        # pandas-stubs type idxmin/idxmax as a Hashable, which .loc's overloads do not take
-        tip = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]  # type: ignore[call-overload]
-        lat = ok.loc[ok['max_lateral_gear_load_n'].idxmax()]  # type: ignore[call-overload]
+    tips = ok[ok['min_wingtip_clearance_m'].astype(float).notna()]
+    lats = ok[ok['max_lateral_gear_load_n'].astype(float).notna()]
+    if len(tips) and len(lats):
+        tip = tips.loc[tips['min_wingtip_clearance_m'].astype(float).idxmin()]
+        lat = lats.loc[lats['max_lateral_gear_load_n'].astype(float).idxmax()]
         print(f'worst: min wingtip clearance {tip["min_wingtip_clearance_m"]:.3f} m '
               f'({tip["case_id"]}), max lateral gear load {lat["max_lateral_gear_load_n"]:.0f} '
               f'N ({lat["case_id"]})')

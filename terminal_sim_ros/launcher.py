@@ -240,12 +240,53 @@ def failed_nodes(report: dict[str, Any]) -> list[str]:
     return bad
 
 
+def record_problem(path: Path) -> str | None:
+    """Why the bag directory ``path`` cannot be created, or None: the bag writer's checks,
+    then a directory really made and removed in its nearest existing parent (as root, the
+    permission bits say nothing; a read-only or full file system only shows on a try)."""
+    from terminal_sim_ros.bag.errors import BagError
+    from terminal_sim_ros.bag.writer import check_output_path
+    try:
+        check_output_path(path)
+    except BagError as err:
+        return str(err)
+    parent = path.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix='.record-check-', dir=parent))
+    except OSError as err:
+        return f'{path}: cannot create the bag directory in {parent}: {err.strerror}'
+    return None
+
+
+MAX_EXTERNAL_AUTOPILOTS = 16
+"""Most external /aircraft/odom consumers the dynamics node can be told to wait for."""
+
+
+def _autopilots(text: str) -> int:
+    import argparse
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'not an integer: {text!r}') from None
+    if not 0 <= n <= MAX_EXTERNAL_AUTOPILOTS:
+        raise argparse.ArgumentTypeError(f'must be between 0 and {MAX_EXTERNAL_AUTOPILOTS}: '
+                                         f'{text!r}')
+    return n
+
+
 def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
     """``terminal-sim launch``: run, then print the summary (from the bag when recording)."""
     if opts.record is not None and opts.record.exists():
         sys.stderr.write(f'terminal-sim: error: {opts.record} exists; choose a new bag '
                          'directory\n')
         return EXIT_CONFIG
+    if opts.record is not None:
+        problem = record_problem(opts.record)
+        if problem is not None:                 # found before any node starts
+            sys.stderr.write(f'terminal-sim: error: {problem}\n')
+            return EXIT_CONFIG
     from terminal_sim_ros.scenario import load_scenario
     load_scenario(opts.scenario)            # a bad scenario is a one-line error, up front
     report = launch(opts)
@@ -331,7 +372,7 @@ def add_launch_subcommand(sub: Any, positive: Any) -> None:
     p.add_argument('--controller', default='', metavar='MODULE:CLASS',
                    help='fly this Python controller (MODULE:CLASS or FILE.py:CLASS, made with '
                    'no arguments) in a controller node instead of the autoland')
-    p.add_argument('--external-autopilots', type=int, default=None, metavar='N',
+    p.add_argument('--external-autopilots', type=_autopilots, default=None, metavar='N',
                    help='consumers of /aircraft/odom besides ours to wait for (default: 1 '
                    'with --no-autoland, else 0)')
     p.add_argument('--lockstep', action='store_true',
@@ -359,7 +400,7 @@ def _cmd_launch(args: Any) -> int:
         scenario=args.scenario, record=Path(args.record) if args.record else None,
         autoland=not args.no_autoland, lockstep=args.lockstep, rate=args.rate,
         duration_s=args.duration_s or 0.0, discovery_timeout_s=args.discovery_timeout_s,
-        lockstep_timeout_s=args.lockstep_timeout_s, external_autopilots=max(0, ext),
+        lockstep_timeout_s=args.lockstep_timeout_s, external_autopilots=ext,
         verbose=args.verbose, log_dir=Path(args.log_dir) if args.log_dir else None,
         controller=_absolute_controller(args.controller))
     return run_cli(opts, as_json=args.json)

@@ -292,14 +292,17 @@ def sweep_grid(table: pd.DataFrame) -> SweepGrid:
 
 
 def sweep_worst(table: pd.DataFrame, weight_n: float) -> dict[str, Any] | None:
-    """The worst cases of a sweep (None if no case is ok): the smallest wingtip clearance,
-    with that case's lateral load, and the largest lateral gear load, against 23.485."""
+    """The worst cases of a sweep (None if no ok case has both figures): the smallest wingtip
+    clearance, with that case's lateral load, and the largest lateral gear load, against
+    23.485."""
     ok = table[table['status'] == 'ok']
-    if not len(ok):
+    # an ok row whose figure is NaN (a table edited or written by hand) cannot be the worst
+    tips = ok[np.isfinite(ok['min_wingtip_clearance_m'].astype(float))]
+    lats = ok[np.isfinite(ok['max_lateral_gear_load_n'].astype(float))]
+    if not len(tips) or not len(lats):
         return None
-    # pandas-stubs type idxmin/idxmax as a Hashable, which .loc's overloads do not take
-    tip = ok.loc[ok['min_wingtip_clearance_m'].idxmin()]  # type: ignore[call-overload]
-    lat = ok.loc[ok['max_lateral_gear_load_n'].idxmax()]  # type: ignore[call-overload]
+    tip = tips.loc[tips['min_wingtip_clearance_m'].astype(float).idxmin()]
+    lat = lats.loc[lats['max_lateral_gear_load_n'].astype(float).idxmax()]
     cond = side_load_condition(weight_n)
     load = float(lat['max_lateral_gear_load_n'])
     return {
@@ -560,7 +563,7 @@ def _summary(ge: RunResult, no_ge: RunResult, xw: RunResult,
              f'y {c["y_m"]:.2f} m, order {" > ".join(c["order"])}, roll '
              f'{c["roll_deg"]:.1f} deg; min wingtip clearance {tips:.3f} m']
     if worst is None:
-        lines.append('sweep: no case ok')
+        lines.append('sweep: no ok case with a clearance and a lateral load (none ok, or NaN)')
         return lines
     w = worst
     lines += [f'sweep: {w["cases"]} cases, {w["failed"]} failed; worst case {w["worst_case"]} '
