@@ -14,6 +14,7 @@ names the target ("cannot write out.csv: No space left on device").
 from __future__ import annotations
 
 import os
+import re
 import secrets
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -40,7 +41,9 @@ def _fsync(path: Path) -> None:
 
 
 def _cannot(path: Path, err: OSError) -> WriteError:
-    why = err.strerror or str(err)
+    # pyarrow's OSError reads 'Error writing bytes to file. Detail: [errno 27] File too large'
+    code = err.errno or next((int(m) for m in re.findall(r'\[errno (\d+)\]', str(err))), 0)
+    why = os.strerror(code) if code else (err.strerror or str(err))
     return WriteError(f'cannot write {path}: {why}')
 
 

@@ -379,8 +379,9 @@ def aero_database_to_yaml(db: AeroDatabase) -> str:
             'area_m2': db.reference.area_m2,
             'span_m': db.reference.span_m,
             'chord_m': db.reference.chord_m,
-            'moment_reference_m': list(db.reference.moment_reference_m),
-            'ground_effect_reference_m': list(db.reference.ground_effect_reference_m),
+            'moment_reference_m': [float(v) for v in db.reference.moment_reference_m],
+            'ground_effect_reference_m': [float(v) for v in
+                                          db.reference.ground_effect_reference_m],
             'hb_free_air': db.reference.hb_free_air,
             'longitudinal_pressure': db.reference.longitudinal_pressure,
         },
