@@ -63,7 +63,12 @@ def cmd_aero_build(args: argparse.Namespace) -> int:
     if out.parent and not out.parent.is_dir():
         raise ConfigError(str(out), '', 'the output directory does not exist')
     jobs = args.jobs if args.jobs is not None else default_jobs()
-    res = build_from_file(path, out, jobs, None if args.quiet else text_progress())
+    try:
+        res = build_from_file(path, out, jobs, None if args.quiet else text_progress())
+    except KeyboardInterrupt:
+        if not args.quiet:
+            sys.stderr.write('\n')         # the progress bar's line ends before the message
+        raise
     print(f'wrote {out}: {len(res.database.terms)} terms, {res.lattice_panels} horseshoes, '
           f'built in {res.seconds:.1f} s with {jobs} job(s)')
     return 0
