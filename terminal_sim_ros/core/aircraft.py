@@ -327,8 +327,11 @@ def resolve_data_file(name: str | Path, kind: str, relative_to: Path | None = No
         else:
             candidates.append(base / kind / p.name)
     for c in candidates:
-        if c.is_file():
-            return c
+        try:
+            if c.is_file():
+                return c
+        except OSError:             # e.g. a name longer than the file system allows
+            continue
     raise ConfigError(str(name), '', f'no such {kind} file (looked in the working directory '
                       f'and the shipped config/{kind})')
 

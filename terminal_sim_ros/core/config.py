@@ -149,22 +149,32 @@ def parse_yaml(source: str, text: str) -> Any:
     the text in errors."""
     loader = _LOADER(text)
     try:
-        node = loader.get_single_node()
+        try:
+            node = loader.get_single_node()
+        except yaml.YAMLError as err:
+            raise _not_yaml(source, err) from None
         if node is None:
             return None
         _check_tree(source, node)
-        return loader.construct_document(node)
-    except yaml.YAMLError as err:
-        mark = getattr(err, 'problem_mark', None)
-        where = f' at line {mark.line + 1}' if mark is not None else ''
-        problem = getattr(err, 'problem', None)
-        why = f' ({problem})' if problem else ''
-        raise ConfigError(source, '', f'not valid YAML{where}{why}') from None
-    except (ValueError, TypeError, OverflowError, RecursionError) as err:
-        # a tagged scalar the constructor cannot make (e.g. !!timestamp 2020-13-45)
-        raise ConfigError(source, '', f'not valid YAML ({err})') from None
+        try:
+            return loader.construct_document(node)
+        except yaml.YAMLError as err:
+            raise _not_yaml(source, err) from None
+        except Exception as err:  # noqa: BLE001 - PyYAML's constructors fail on odd tagged
+            # scalars with ValueError (!!timestamp 2020-13-45), AttributeError (!!timestamp
+            # x), TypeError, OverflowError: all the same bad file
+            raise ConfigError(source, '', f'not valid YAML ({type(err).__name__}: {err})'
+                              ) from None
     finally:
         loader.dispose()
+
+
+def _not_yaml(source: str, err: yaml.YAMLError) -> ConfigError:
+    mark = getattr(err, 'problem_mark', None)
+    where = f' at line {mark.line + 1}' if mark is not None else ''
+    problem = getattr(err, 'problem', None)
+    why = f' ({problem})' if problem else ''
+    return ConfigError(source, '', f'not valid YAML{where}{why}')
 
 
 def load_versioned(path: str | Path, schema_version: int) -> Section:
@@ -232,7 +242,10 @@ class Section:
             value = float(value)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.error(key, f'expected a number, got {value!r}')
-        number = float(value)
+        try:
+            number = float(value)
+        except OverflowError:           # an integer beyond the float range
+            number = math.inf
         if not math.isfinite(number):
             raise self.error(key, f'expected a finite number, got {value!r}')
         if positive and number <= 0.0:
@@ -295,7 +308,7 @@ class Section:
         value = self._raw(key, _MISSING)
         try:
             arr = np.asarray(value, dtype=np.float64)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise self.error(key, 'expected a nested list of numbers') from None
         if arr.shape != shape:
             raise self.error(key, f'expected shape {list(shape)}, got {list(arr.shape)}')

@@ -120,8 +120,8 @@ def test_aliases_below_the_limit_and_the_shipped_aliases_load() -> None:
 @pytest.mark.parametrize('text, problem', [
     ('a: &x [1, *x]\n', 'a YAML alias contains itself'),
     ('a: ' + '[' * 100 + ']' * 100 + '\n', 'nested deeper than 64 levels'),
-    ('a: !!timestamp 2020-13-45\n', 'not valid YAML (month must be in 1..12)'),
-    ('a: ' + '9' * 5000 + '\n', 'not valid YAML (Exceeds the limit'),
+    ('a: !!timestamp 2020-13-45\n', 'not valid YAML (ValueError: month must be in 1..12)'),
+    ('a: ' + '9' * 5000 + '\n', 'not valid YAML (ValueError: Exceeds the limit'),
     ('a: [1, 2\n', 'not valid YAML at line 2'),
     ('a: !!python/object:os.system {}\n', 'not valid YAML'),
 ])
@@ -184,3 +184,22 @@ def test_shipped_databases_declare_their_term_count() -> None:
         path = CONFIG / 'aircraft' / f'{name}_aero.yaml'
         assert f'\nterm_count: {count}\n' in path.read_text(encoding='utf-8')
         assert len(load_aero_database(path).terms) == count
+
+
+def test_what_the_fuzzing_found(tmp_path: Path) -> None:
+    """Three tracebacks the mutation fuzzing (test_fuzz_loaders.py) found: PyYAML's
+    AttributeError on a timestamp tag over a non-date, OverflowError on an integer beyond
+    the float range, and ENAMETOOLONG on a data file name of 300 characters."""
+    with pytest.raises(ConfigError, match="not valid YAML \\(AttributeError"):
+        parse_yaml('f.yaml', 'a: !!timestamp x\n')
+    big = tmp_path / 'ac.yaml'
+    text = (CONFIG / 'scenarios' / 'crosswind_8mps.yaml').read_text(encoding='utf-8')
+    big.write_text(text.replace('height_m: 30.0', 'height_m: ' + '9' * 400), encoding='utf-8')
+    from terminal_sim_ros.scenario import load_scenario
+    with pytest.raises(ConfigError, match='initial.height_m: expected a finite number'):
+        load_scenario(big)
+    long_name = tmp_path / 'long.yaml'
+    long_name.write_text(text.replace('aircraft: navion', 'aircraft: ' + 'x' * 300),
+                         encoding='utf-8')
+    with pytest.raises(ConfigError, match='aircraft: no such aircraft file'):
+        load_scenario(long_name)
