@@ -24,6 +24,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import multiprocessing
 import sys
 import time
 import uuid
@@ -34,6 +35,7 @@ from typing import IO, TYPE_CHECKING, Any
 
 from terminal_sim_ros.blas import one_blas_thread
 from terminal_sim_ros.io_atomic import write_text, write_with
+from terminal_sim_ros.sigint import start_workers_ignoring_sigint
 from terminal_sim_ros.study import grid, monte_carlo
 from terminal_sim_ros.study.errors import SweepError
 from terminal_sim_ros.study.grid import COLUMNS, Case, Row
@@ -321,8 +323,10 @@ def local_cluster(workers: int, start_method: str | None = None) -> Any:
                           **QUIET_CLUSTER}):
         # the scheduler always serves HTTP (health, metrics; the dashboard needs bokeh): on a
         # free loopback port, not 8787, which a second cluster on the machine finds taken
-        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            host=LOOPBACK, dashboard_address=f'{LOOPBACK}:0', protocol='tcp')
+        # the workers start with SIGINT ignored: a Ctrl-C is this process's alone
+        return start_workers_ignoring_sigint(lambda: LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, host=LOOPBACK,
+            dashboard_address=f'{LOOPBACK}:0', protocol='tcp'))
 
 
 def _connect(scheduler: str | None, workers: int, start_method: str | None = None
@@ -402,9 +406,14 @@ def _run_dask(todo: list[Case], finish: Any, run_case: Any, *, scheduler: str | 
             for row in rows:
                 finish(row)
     except KeyboardInterrupt:
-        # Ctrl-C on a terminal reached the workers too: Dask's warnings about stopping them
-        # would bury the command's one line
+        # Ctrl-C: the cases in flight are dropped anyway. Our own workers (they ignore
+        # SIGINT, local_cluster) are killed at once, before the scheduler goes: stopped
+        # gently they would log warnings and tracebacks about the lost scheduler that bury
+        # the command's one line, and the nanny would wait seconds for each busy one.
         logging.getLogger('distributed').setLevel(logging.CRITICAL)
+        if cluster is not None:
+            for child in multiprocessing.active_children():
+                child.kill()
         raise
     finally:
         client.close()
