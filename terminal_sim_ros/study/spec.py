@@ -28,8 +28,8 @@ from typing import TYPE_CHECKING
 
 from terminal_sim_ros.core.aircraft import resolve_data_file
 from terminal_sim_ros.core.config import Section, load_versioned
-from terminal_sim_ros.core.limits import check_sweep_cases
 from terminal_sim_ros.core.errors import ConfigError
+from terminal_sim_ros.core.limits import check_sweep_cases
 
 if TYPE_CHECKING:
     from terminal_sim_ros.study.monte_carlo import MonteCarloSpec
