@@ -30,7 +30,7 @@ approach starts a few km out)."""
 MIN_MASS_KG = 0.1
 MAX_MASS_KG = 1.0e6
 """Mass of an aircraft: from a model airplane to beyond the largest transport (A380, 575 t).
-Below, a trim divides by almost nothing; 1e-300 kg made the solver's residuals infinite."""
+Below, a trim divides by almost nothing: at 1e-300 kg its residuals are infinite."""
 
 MIN_INERTIA_KGM2 = 1.0e-4
 MAX_INERTIA_KGM2 = 1.0e9

@@ -187,8 +187,8 @@ def _newton_flight(z: Arr, lo: Arr, hi: Arr, base_x: Arr, base_act: Arr, env: Ar
 
 @njit(cache=True)
 def _largest(r: Arr) -> float:
-    """The largest absolute residual, inf if any is NaN (``max`` would drop a NaN: a trim
-    whose residuals were all NaN was taken as converged at its initial guess)."""
+    """The largest absolute residual, inf if any is NaN (``max`` drops a NaN, which would
+    take a trim whose residuals are all NaN for converged at its initial guess)."""
     worst = 0.0
     for i in range(r.shape[0]):
         if not abs(r[i]) <= worst:
