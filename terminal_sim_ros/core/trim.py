@@ -217,6 +217,10 @@ MAX_GAMMA_RAD = math.radians(30.0)
 """Steepest flight-path angle the flight trim solves (its pitch bounds are -0.5 to 0.6 rad;
 a landing approach is 3 deg)."""
 
+MAX_AIRSPEED_MPS = 340.0
+"""Fastest airspeed the flight trim tries (Mach 1 at sea level; the databases are
+low-speed: the Navion's Mach axis ends at 0.25). Its square overflows past 1e154 m/s."""
+
 MIN_DENSITY_KG_M3 = 1.0e-3
 """Thinnest air the flight trim tries (48 km in the standard atmosphere; a light airplane's
 ceiling is below 7 km, 0.59 kg/m^3): above, the density is 0 and every residual NaN."""
@@ -279,6 +283,9 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
     if not (airspeed_mps > 0.0 and math.isfinite(airspeed_mps)):
         raise TrimError(f'airspeed must be a positive number, got {airspeed_mps}')
     where = _condition(airspeed_mps, height_m)
+    if not airspeed_mps <= MAX_AIRSPEED_MPS:
+        raise TrimError(f'{where}: airspeed beyond the {MAX_AIRSPEED_MPS:.0f} m/s the trim '
+                        'solves')
     if not abs(gamma_rad) <= MAX_GAMMA_RAD:
         raise TrimError(f'{where}: flight-path angle {math.degrees(gamma_rad):.4g} deg is beyond '
                         f'the +-{math.degrees(MAX_GAMMA_RAD):.0f} deg the trim solves')

@@ -60,6 +60,13 @@ def test_steep_flight_path_is_one_line(capsys: pytest.CaptureFixture[str],
     assert 'flight-path angle 90 deg is beyond the +-30 deg the trim solves' in line
 
 
+@pytest.mark.parametrize('speed', ['341', '1e308'])
+def test_airspeed_beyond_the_trim(capsys: pytest.CaptureFixture[str], speed: str) -> None:
+    line = _error(capsys, ['modes', '--aircraft', 'navion', '--airspeed-mps', speed,
+                           '--gamma-deg', '0', '--altitude-m', '100'])
+    assert line.endswith('m/s, 100 m: airspeed beyond the 340 m/s the trim solves')
+
+
 @pytest.mark.parametrize('command', ['trim', 'modes'])
 def test_flap_outside_its_limits(capsys: pytest.CaptureFixture[str], command: str) -> None:
     line = _error(capsys, [command, *TRIM, '--gamma-deg', '0', '--altitude-m', '100',
