@@ -188,8 +188,8 @@ def _workers(value: str) -> int:
         number = int(value)
     except ValueError:
         raise argparse.ArgumentTypeError(f'not an integer: {value!r}') from None
-    if number < 1:
-        raise argparse.ArgumentTypeError(f'must be at least 1: {value!r}')
+    if not 1 <= number <= LIM.MAX_WORKERS:
+        raise argparse.ArgumentTypeError(f'must be between 1 and {LIM.MAX_WORKERS}: {value!r}')
     return number
 
 

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from terminal_sim_ros.core.errors import ConfigError
+from terminal_sim_ros.core.limits import MAX_WORKERS
 
 
 def _jobs(value: str) -> int:
@@ -25,8 +26,8 @@ def _jobs(value: str) -> int:
         n = int(value)
     except ValueError:
         raise argparse.ArgumentTypeError(f'not an integer: {value!r}') from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f'must be at least 1: {value!r}')
+    if not 1 <= n <= MAX_WORKERS:
+        raise argparse.ArgumentTypeError(f'must be between 1 and {MAX_WORKERS}: {value!r}')
     return n
 
 

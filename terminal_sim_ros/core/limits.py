@@ -40,6 +40,10 @@ about 1e8)."""
 MAX_SWEEP_CASES = 1_000_000
 """Most cases of one sweep (grid or Monte Carlo): a result row each, a landing each."""
 
+MAX_WORKERS = 256
+"""Most worker processes a command starts on this machine (a sweep's local cluster, the
+lattice build's pool): each is a Python interpreter of some 100-200 MB."""
+
 MAX_RUNWAY_LENGTH_M = 20_000.0
 MAX_RUNWAY_WIDTH_M = 500.0
 """Runway size (the longest paved runway is 5.5 km long, the widest 300 ft)."""

@@ -184,6 +184,10 @@ def test_history_limit_arithmetic() -> None:
     (['sim', 'crosswind_8mps', '--duration-s', '1e6'],
      "--duration-s: must be between 0.0001 and 3600"),
     (['report', '--dt-s', '1'], "--dt-s: must be between 0.0001 and 0.05"),
+    (['sweep', 'wingtip_clearance', '--out', 'x', '--workers', '1000000'],
+     '--workers: must be between 1 and 256'),
+    (['aero', 'build', 'navion', '--out', 'x.yaml', '--jobs', '0'],
+     '--jobs: must be between 1 and 256'),
 ])
 def test_run_size_arguments_are_bounded(capsys: pytest.CaptureFixture[str], argv: list[str],
                                         needle: str) -> None:
