@@ -207,8 +207,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     tips = ok[ok['min_wingtip_clearance_m'].astype(float).notna()]
     lats = ok[ok['max_lateral_gear_load_n'].astype(float).notna()]
     if len(tips) and len(lats):
-        tip = tips.loc[tips['min_wingtip_clearance_m'].astype(float).idxmin()]
-        lat = lats.loc[lats['max_lateral_gear_load_n'].astype(float).idxmax()]
+        # pandas-stubs type idxmin/idxmax as a Hashable, which .loc's overloads do not take
+        tip = tips.loc[tips['min_wingtip_clearance_m'].astype(float).idxmin()]  # type: ignore[call-overload]
+        lat = lats.loc[lats['max_lateral_gear_load_n'].astype(float).idxmax()]  # type: ignore[call-overload]
         print(f'worst: min wingtip clearance {tip["min_wingtip_clearance_m"]:.3f} m '
               f'({tip["case_id"]}), max lateral gear load {lat["max_lateral_gear_load_n"]:.0f} '
               f'N ({lat["case_id"]})')

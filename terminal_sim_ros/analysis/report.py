@@ -301,8 +301,9 @@ def sweep_worst(table: pd.DataFrame, weight_n: float) -> dict[str, Any] | None:
     lats = ok[np.isfinite(ok['max_lateral_gear_load_n'].astype(float))]
     if not len(tips) or not len(lats):
         return None
-    tip = tips.loc[tips['min_wingtip_clearance_m'].astype(float).idxmin()]
-    lat = lats.loc[lats['max_lateral_gear_load_n'].astype(float).idxmax()]
+    # pandas-stubs type idxmin/idxmax as a Hashable, which .loc's overloads do not take
+    tip = tips.loc[tips['min_wingtip_clearance_m'].astype(float).idxmin()]  # type: ignore[call-overload]
+    lat = lats.loc[lats['max_lateral_gear_load_n'].astype(float).idxmax()]  # type: ignore[call-overload]
     cond = side_load_condition(weight_n)
     load = float(lat['max_lateral_gear_load_n'])
     return {

@@ -20,8 +20,8 @@ import numpy as np
 import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.core.aero import LONGITUDINAL_PRESSURE, AeroDatabase, load_aero_database
 from terminal_sim_ros.core import limits as LIM
+from terminal_sim_ros.core.aero import LONGITUDINAL_PRESSURE, AeroDatabase, load_aero_database
 from terminal_sim_ros.core.config import Section, load_versioned
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.tables import Table

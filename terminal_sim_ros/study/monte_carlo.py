@@ -45,8 +45,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from terminal_sim_ros.core.config import Section
-from terminal_sim_ros.core.limits import MAX_SWEEP_CASES
 from terminal_sim_ros.core.errors import TerminalSimError
+from terminal_sim_ros.core.limits import MAX_SWEEP_CASES
 from terminal_sim_ros.scenario import FlightStart, Scenario
 from terminal_sim_ros.study import grid
 from terminal_sim_ros.wind.config import (
