@@ -89,6 +89,39 @@ MODE_NAMES: dict[int, str] = {
 
 _PI = math.pi
 
+# Fixed terms of the law: structure, floors of divisors and safety margins, not settings
+# (those are declared in pilot.params and read from the packed parameters).
+_ON = 0.5                     # a 0/1 flag held in a float array is set above this
+_SPEED_MIN_MPS = 1.0          # floor of the speeds the law divides by or takes angles of
+_QBAR_MIN_PA = 1.0            # floor of the dynamic pressure of the gain schedule
+_H_FLARE_ENTRY_MIN_M = 0.1    # floor of the flare entry height the power fade divides by
+_GAMMA_I_MAX_RAD = 0.1        # flight-path integrator limit (either way)
+_COS_THETA_MIN = 0.2          # wingtip bank limit: floor of cos(theta)
+_TIP_Y_MIN_M = 0.1            # a wingtip nearer the plane of symmetry limits no bank
+_NZ_MIN = 0.5                 # floor of the normal load factor of the bank law (g)
+_SIN_PHI_CMD_MAX = 0.95       # bound of sin of the bank command
+_SIN_BETA_MAX = 0.9           # bound of sin of the sideslip the heading command needs
+_INTEGRATOR_SHARE = 0.5       # aileron and rudder integrators hold this share of the travel
+_LOAD_FACTOR_FILTER_S = 0.2   # time constant of the lateral and normal load-factor filters
+_AOA_FILTER_S = 3.0           # time constant of the trim term alpha cos(phi) + beta sin(phi)
+_TOUCHDOWN_MAX_S = 1.0        # touchdown -> derotation at the latest this long after
+_HDOT_CMD_MIN_MPS = -5.0      # climb-rate command of the approach, lower and upper limit
+_HDOT_CMD_MAX_MPS = 3.0
+_THETA_APP_MIN_RAD = -0.25    # pitch command of the approach, lower and upper limit
+_THETA_APP_MAX_RAD = 0.3
+_THETA_FLOAT_MIN_RAD = -0.035  # pitch floor of the flare while floating fast
+_FLARE_FADE_TAUS = 3.0        # the flare's power is at idle after this many time constants
+_THETA_CLIMB_MIN_RAD = -0.1   # lowest pitch command of the climb-out
+_Y_I_MAX_MS = 5.0             # centerline integrator limit on the ground (m s)
+_VG_STEER_MIN_MPS = 3.0       # floor of the ground speed of the steering law
+_K_CENTERLINE = 2.56          # 4 zeta^2, zeta = 0.8: the centerline loop's K = this / T_y
+_R_CMD_MAX_RADPS = 0.3        # yaw-rate command limit on the ground
+_ROLL_HOLD_GAIN = 3.0         # bank gain factor while the upwind wheel is held down
+_DIFF_BRAKE_MAX = 0.5         # largest brake split (either way)
+_BRAKE_AT_REST = 0.25         # the tapered brake's share of the roll's at rest
+_FULL = 1.0                   # full brake (parked), full throttle
+_NO_TIME_S = -1.0             # a time not reached yet (nose-wheel contact)
+
 
 @njit(cache=True, error_model='numpy', inline='always')
 def _clip(v: float, lo: float, hi: float) -> float:
@@ -147,7 +180,7 @@ def _enter_flare(ps: Arr, t: float, throttle: float, h_main: float) -> int:
     """The flare from here: power fading from ``throttle``, the height and time of entry
     kept for the fade."""
     ps[P.PS_THR_FLARE] = throttle
-    ps[P.PS_H_FLARE] = max(h_main, 0.1)
+    ps[P.PS_H_FLARE] = max(h_main, _H_FLARE_ENTRY_MIN_M)
     ps[P.PS_T_FLARE] = t
     return _enter(ps, MODE_FLARE, t)
 
@@ -194,7 +227,7 @@ def _flight_path_pitch(pp: Arr, ps: Arr, gamma_cmd: float, gamma: float, lo: flo
     theta_cmd = ps[P.PS_AOA] + gamma_cmd + pp[P.PP_K_GAMMA] * e + ps[P.PS_I_GAMMA]
     di = pp[P.PP_KI_GAMMA] * e * dt
     if not ((theta_cmd >= hi and di > 0.0) or (theta_cmd <= lo and di < 0.0)):
-        ps[P.PS_I_GAMMA] = _clip(ps[P.PS_I_GAMMA] + di, -0.1, 0.1)
+        ps[P.PS_I_GAMMA] = _clip(ps[P.PS_I_GAMMA] + di, -_GAMMA_I_MAX_RAD, _GAMMA_I_MAX_RAD)
     return _clip(theta_cmd, lo, hi)
 
 
@@ -208,20 +241,20 @@ def _bank_limits(pp: Arr, h_cg: float, sth: float, cth: float) -> tuple[float, f
     PX4 limit 2 h / b is the same idea for a tip at the wheel height).
     """
     phi_max = pp[P.PP_PHI_MAX]
-    if pp[P.PP_HAS_TIPS] < 0.5:
+    if pp[P.PP_HAS_TIPS] < _ON:
         return -phi_max, phi_max
     margin = pp[P.PP_TIP_MARGIN_M]
-    c = max(cth, 0.2)
+    c = max(cth, _COS_THETA_MIN)
     o = P.PP_TIP_LEFT_M
     ya = -pp[o + 1]
     lo = -phi_max
-    if ya > 0.1:
+    if ya > _TIP_Y_MIN_M:
         s = (h_cg + pp[o] * sth - pp[o + 2] * cth - margin) / (ya * c)
         lo = -math.asin(_clip(s, 0.0, math.sin(phi_max)))
     o = P.PP_TIP_RIGHT_M
     ya = pp[o + 1]
     hi = phi_max
-    if ya > 0.1:
+    if ya > _TIP_Y_MIN_M:
         s = (h_cg + pp[o] * sth - pp[o + 2] * cth - margin) / (ya * c)
         hi = math.asin(_clip(s, 0.0, math.sin(phi_max)))
     return lo, hi
@@ -243,8 +276,8 @@ def _air_lateral(pp: Arr, ps: Arr, cmd: Arr, y_m: float, ydot: float, phi: float
     # measured lateral load factor, plus what the sideslip still to come will add (so a
     # de-crab banks as the sideslip builds, not after)
     ny_use = ps[P.PS_NY] + pp[P.PP_KNY_BETA] * (beta_req - beta) * qbar
-    s = (a_cmd / g - ny_use) / max(ps[P.PS_NZ], 0.5)
-    phi_cmd = _clip(math.asin(_clip(s, -0.95, 0.95)), phi_lo, phi_hi)
+    s = (a_cmd / g - ny_use) / max(ps[P.PS_NZ], _NZ_MIN)
+    phi_cmd = _clip(math.asin(_clip(s, -_SIN_PHI_CMD_MAX, _SIN_PHI_CMD_MAX)), phi_lo, phi_hi)
     ps[P.PS_LAST_PHI_CMD] = phi_cmd
     amax = pp[P.PP_AIL_MAX]
     e_phi = phi_cmd - phi
@@ -252,12 +285,13 @@ def _air_lateral(pp: Arr, ps: Arr, cmd: Arr, y_m: float, ydot: float, phi: float
                                                               - pp[P.PP_K_ROLL_RATE] * p)
     di = -ks * pp[P.PP_KI_ROLL] * e_phi * dt
     if not ((da >= amax and di > 0.0) or (da <= -amax and di < 0.0)):
-        ps[P.PS_I_AIL] = _clip(ps[P.PS_I_AIL] + di, -0.5 * amax, 0.5 * amax)
+        ps[P.PS_I_AIL] = _clip(ps[P.PS_I_AIL] + di, -_INTEGRATOR_SHARE * amax,
+                               _INTEGRATOR_SHARE * amax)
     cmd[L.A_AILERON_RAD] = _clip(da, -amax, amax)
     rmax = pp[P.PP_RUD_MAX]
     e = _wrap(ps[P.PS_PSI_CMD] - psi)
     ps[P.PS_I_RUD] = _clip(ps[P.PS_I_RUD] - ks * pp[P.PP_KI_HEADING] * e * dt,
-                           -0.5 * rmax, 0.5 * rmax)
+                           -_INTEGRATOR_SHARE * rmax, _INTEGRATOR_SHARE * rmax)
     dr = pp[P.PP_KR_BETA] * beta_req + ps[P.PS_I_RUD] - ks * (pp[P.PP_K_HEADING] * e
                                                               - pp[P.PP_K_YAW_RATE] * r)
     cmd[L.A_RUDDER_RAD] = _clip(dr, -rmax, rmax)
@@ -277,17 +311,18 @@ def _ground_lateral(pp: Arr, ps: Arr, cmd: Arr, y_m: float, ydot: float, vg: flo
     error. Aileron into the wind (the dihedral feed-forward of the sideslip) and the bank
     to level.
     """
-    ps[P.PS_I_Y] = _clip(ps[P.PS_I_Y] + y_m * dt / pp[P.PP_T_CENTERLINE_I], -5.0, 5.0)
+    ps[P.PS_I_Y] = _clip(ps[P.PS_I_Y] + y_m * dt / pp[P.PP_T_CENTERLINE_I], -_Y_I_MAX_MS,
+                         _Y_I_MAX_MS)
     vmax = pp[P.PP_YDOT_MAX]
     t_y = pp[P.PP_T_CENTERLINE]
     ydot_cmd = _clip(-(y_m + ps[P.PS_I_Y]) / t_y, -vmax, vmax)
-    vgc = max(vg, 3.0)
+    vgc = max(vg, _VG_STEER_MIN_MPS)
     psi_max = pp[P.PP_PSI_G_MAX]
     t_psi = pp[P.PP_T_HEADING_G]
     # K = 4 zeta^2 / T_y with zeta = 0.8 (critically damped-ish second order in y)
-    k_v = 2.56 / t_y
+    k_v = _K_CENTERLINE / t_y
     r_cmd = k_v * (ydot_cmd - ydot) / vgc - (psi - _clip(psi, -psi_max, psi_max)) / t_psi
-    r_cmd = _clip(r_cmd, -0.3, 0.3)
+    r_cmd = _clip(r_cmd, -_R_CMD_MAX_RADPS, _R_CMD_MAX_RADPS)
     e_r = r_cmd - r
     smax = pp[P.PP_STEER_MAX]
     if nose_down:
@@ -303,7 +338,7 @@ def _ground_lateral(pp: Arr, ps: Arr, cmd: Arr, y_m: float, ydot: float, vg: flo
     if release:
         ps[P.PS_PHI_CMD] = _toward(ps[P.PS_PHI_CMD], 0.0, pp[P.PP_PHI_RELEASE_RATE] * dt)
     # until the bank is released (first main down) the upwind wheel is held down firmly
-    k_roll = pp[P.PP_K_ROLL] * (1.0 if release else 3.0)
+    k_roll = pp[P.PP_K_ROLL] * (1.0 if release else _ROLL_HOLD_GAIN)
     da = pp[P.PP_KA_BETA] * beta - ks * (k_roll * (ps[P.PS_PHI_CMD] - phi)
                                          - pp[P.PP_K_ROLL_RATE] * p)
     cmd[L.A_AILERON_RAD] = _clip(da, -amax, amax)
@@ -318,17 +353,18 @@ def _brakes(pp: Arr, ps: Arr, cmd: Arr, e_psi: float) -> None:
     constant.
     """
     b = ps[P.PS_BRAKE]
-    d = _clip(pp[P.PP_K_DIFF_BRAKE] * e_psi, -0.5, 0.5) * (1.0 if b > 0.0 else 0.0)
+    d = _clip(pp[P.PP_K_DIFF_BRAKE] * e_psi, -_DIFF_BRAKE_MAX, _DIFF_BRAKE_MAX) \
+        * (1.0 if b > 0.0 else 0.0)
     bl = b - d
     br = b + d
-    if br > 1.0:
-        bl -= br - 1.0
-        br = 1.0
-    if bl > 1.0:
-        br -= bl - 1.0
-        bl = 1.0
-    cmd[L.A_BRAKE_LEFT] = _clip(bl, 0.0, 1.0)
-    cmd[L.A_BRAKE_RIGHT] = _clip(br, 0.0, 1.0)
+    if br > _FULL:
+        bl -= br - _FULL
+        br = _FULL
+    if bl > _FULL:
+        br -= bl - _FULL
+        bl = _FULL
+    cmd[L.A_BRAKE_LEFT] = _clip(bl, 0.0, _FULL)
+    cmd[L.A_BRAKE_RIGHT] = _clip(br, 0.0, _FULL)
 
 
 @njit(cache=True, error_model='numpy')
@@ -369,26 +405,26 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
     m11 = sph * sth * sps + cph * cps
     m20 = cph * sth * cps + sph * sps
     m21 = cph * sth * sps - sph * cps
-    u = x[3]
-    v = x[4]
-    w = x[5]
+    u = x[L.X_V_BODY_MPS]
+    v = x[L.X_V_BODY_MPS + 1]
+    w = x[L.X_V_BODY_MPS + 2]
     vx = m00 * u + m10 * v + m20 * w
     vy = m01 * u + m11 * v + m21 * w
     vz = -sth * u + sph * cth * v + cph * cth * w
     wind_x = vx - (m00 * uair + m10 * vair + m20 * wair)
     wind_y = vy - (m01 * uair + m11 * vair + m21 * wair)
     vg = math.sqrt(vx * vx + vy * vy)
-    h_cg = -x[2]
+    h_cg = -x[L.X_P_RWY_M + 2]
     aoa = alpha * cph + beta * sph
 
-    first = ps[P.PS_INIT] < 0.5
+    first = ps[P.PS_INIT] < _ON
     if first:
         ps[P.PS_INIT] = 1.0
         ps[P.PS_T_MODE] = t
         ps[P.PS_WIND_X] = wind_x
         ps[P.PS_WIND_Y] = wind_y
         ps[P.PS_NY] = ny
-        ps[P.PS_NZ] = nz if nz > 0.5 else 1.0
+        ps[P.PS_NZ] = nz if nz > _NZ_MIN else 1.0
         ps[P.PS_AOA] = aoa
         ps[P.PS_I_ELEV] = act[L.A_ELEVATOR_RAD]
         ps[P.PS_I_THR] = act[L.A_THROTTLE]
@@ -402,7 +438,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
         ps[P.PS_I_CLIMB] = 0.0
         ps[P.PS_BRAKE] = 0.0
         ps[P.PS_ABORTED] = 0.0
-        ps[P.PS_T_NOSE] = -1.0
+        ps[P.PS_T_NOSE] = _NO_TIME_S
         ps[P.PS_V_MEAN] = airspeed
         ps[P.PS_V_VAR] = 0.0
         ps[P.PS_GUST_ADD] = 0.0
@@ -418,9 +454,9 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
 
     wxf = _lowpass(ps, P.PS_WIND_X, wind_x, dt, pp[P.PP_TAU_WIND])
     wyf = _lowpass(ps, P.PS_WIND_Y, wind_y, dt, pp[P.PP_TAU_WIND])
-    _lowpass(ps, P.PS_NY, ny, dt, 0.2)
-    _lowpass(ps, P.PS_NZ, nz, dt, 0.2)
-    _lowpass(ps, P.PS_AOA, aoa, dt, 3.0)
+    _lowpass(ps, P.PS_NY, ny, dt, _LOAD_FACTOR_FILTER_S)
+    _lowpass(ps, P.PS_NZ, nz, dt, _LOAD_FACTOR_FILTER_S)
+    _lowpass(ps, P.PS_AOA, aoa, dt, _AOA_FILTER_S)
 
     # main-wheel heights (struts extended) and contacts
     o = P.PP_LEFT_M
@@ -428,39 +464,40 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
     o = P.PP_RIGHT_M
     h_right = h_cg + pp[o] * sth - pp[o + 1] * sph * cth - pp[o + 2] * cph * cth
     h_main = min(h_left, h_right)
-    c_left = y[L.Y_LEG0 + L.NY_LEG * int(pp[P.PP_LEFT_LEG]) + L.YL_CONTACT] > 0.5
-    c_right = y[L.Y_LEG0 + L.NY_LEG * int(pp[P.PP_RIGHT_LEG]) + L.YL_CONTACT] > 0.5
+    c_left = y[L.Y_LEG0 + L.NY_LEG * int(pp[P.PP_LEFT_LEG]) + L.YL_CONTACT] > _ON
+    c_right = y[L.Y_LEG0 + L.NY_LEG * int(pp[P.PP_RIGHT_LEG]) + L.YL_CONTACT] > _ON
     nose_leg = int(pp[P.PP_NOSE_LEG])
-    c_nose = nose_leg >= 0 and y[L.Y_LEG0 + L.NY_LEG * nose_leg + L.YL_CONTACT] > 0.5
+    c_nose = nose_leg >= 0 and y[L.Y_LEG0 + L.NY_LEG * nose_leg + L.YL_CONTACT] > _ON
     any_main = c_left or c_right
     all_main = c_left and c_right
     any_wheel = any_main or c_nose
     all_wheels = all_main and (c_nose or nose_leg < 0)
 
-    ks = _clip(pp[P.PP_Q_REF_PA] / max(qbar, 1.0), pp[P.PP_SCHED_MIN], pp[P.PP_SCHED_MAX])
-    gamma = math.atan2(-vz, max(vg, 1.0))
+    ks = _clip(pp[P.PP_Q_REF_PA] / max(qbar, _QBAR_MIN_PA), pp[P.PP_SCHED_MIN],
+               pp[P.PP_SCHED_MAX])
+    gamma = math.atan2(-vz, max(vg, _SPEED_MIN_MPS))
     # wind-derived crab heading and the sideslip at the heading command (straight track)
     vax = vx - wxf
     vay = -wyf
-    psi_crab = math.atan2(vay, max(vax, 1.0))
+    psi_crab = math.atan2(vay, max(vax, _SPEED_MIN_MPS))
     beta_lim = pp[P.PP_BETA_MAX]
     psi_resid = psi_crab - _clip(psi_crab, -beta_lim, beta_lim)
-    vref = max(airspeed, 1.0)
+    vref = max(airspeed, _SPEED_MIN_MPS)
     if first:
         # bumpless start: the integrators take up what the feed-forwards miss of the
         # actuator positions (a trimmed start stays trimmed)
         lat0 = (-math.sin(psi) * vax + math.cos(psi) * vay) / vref
-        beta0 = math.asin(_clip(lat0, -0.9, 0.9))
+        beta0 = math.asin(_clip(lat0, -_SIN_BETA_MAX, _SIN_BETA_MAX))
         rmax = pp[P.PP_RUD_MAX]
         amax = pp[P.PP_AIL_MAX]
-        ps[P.PS_I_RUD] = _clip(act[L.A_RUDDER_RAD] - pp[P.PP_KR_BETA] * beta0, -0.5 * rmax,
-                               0.5 * rmax)
-        ps[P.PS_I_AIL] = _clip(act[L.A_AILERON_RAD] - pp[P.PP_KA_BETA] * beta, -0.5 * amax,
-                               0.5 * amax)
+        ps[P.PS_I_RUD] = _clip(act[L.A_RUDDER_RAD] - pp[P.PP_KR_BETA] * beta0,
+                               -_INTEGRATOR_SHARE * rmax, _INTEGRATOR_SHARE * rmax)
+        ps[P.PS_I_AIL] = _clip(act[L.A_AILERON_RAD] - pp[P.PP_KA_BETA] * beta,
+                               -_INTEGRATOR_SHARE * amax, _INTEGRATOR_SHARE * amax)
 
     # ---- transitions: at most one a step, so every mode entered is logged -------------
     aborting = False
-    if pp[P.PP_KIND] > 0.5 and ps[P.PS_ABORTED] < 0.5 and (
+    if pp[P.PP_KIND] == P.KIND_TAKEOFF and ps[P.PS_ABORTED] < _ON and (
             mode == MODE_TAKEOFF_ROLL or mode == MODE_ROTATION or mode == MODE_LIFTOFF
             or mode == MODE_CLIMB_OUT):
         aborting = (pp[P.PP_ABORT_T] >= 0.0 and t >= pp[P.PP_ABORT_T]) or (
@@ -486,7 +523,8 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
     elif mode == MODE_FLARE or mode == MODE_DECRAB:
         if any_wheel:
             mode = _enter_touchdown(ps, t, theta, phi)
-        elif mode == MODE_FLARE and pp[P.PP_TECHNIQUE] > 0.5 and h_main < pp[P.PP_H_DECRAB]:
+        elif mode == MODE_FLARE and pp[P.PP_TECHNIQUE] == P.TECHNIQUE_CRAB \
+                and h_main < pp[P.PP_H_DECRAB]:
             mode = _enter(ps, MODE_DECRAB, t)
     elif (mode == MODE_TOUCHDOWN or mode == MODE_DEROTATION or mode == MODE_ROLLOUT) \
             and _bounced(pp, ps, t, any_wheel, h_main):
@@ -499,7 +537,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             ps[P.PS_ELEV_CMD] = act[L.A_ELEVATOR_RAD]
             ps[P.PS_T_NOSE] = t
             ps[P.PS_BRAKE] = 0.0
-        elif mode == MODE_TOUCHDOWN and (all_main or t - ps[P.PS_T_MODE] > 1.0):
+        elif mode == MODE_TOUCHDOWN and (all_main or t - ps[P.PS_T_MODE] > _TOUCHDOWN_MAX_S):
             mode = _enter(ps, MODE_DEROTATION, t)
     elif mode == MODE_ROLLOUT or mode == MODE_ABORT:
         if all_wheels and vg < pp[P.PP_V_STOP]:
@@ -518,15 +556,14 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             ps[P.PS_PSI_CMD] = psi
             ps[P.PS_I_RUD] = act[L.A_RUDDER_RAD] - pp[P.PP_KR_BETA] * beta
             ps[P.PS_I_GAMMA] = 0.0
-    elif mode == MODE_LIFTOFF:
-        if h_main > pp[P.PP_H_CLIMB]:
-            mode = _enter(ps, MODE_CLIMB_OUT, t)
-            # bumpless: the climb starts at the present flight path and pitch command
-            g0 = _clip(gamma, 0.0, pp[P.PP_GAMMA_CLIMB_MAX])
-            ps[P.PS_I_CLIMB] = _clip(g0 - pp[P.PP_K_CLIMB_SPEED]
-                                     * (airspeed - pp[P.PP_V_CLIMB]), 0.0,
-                                     pp[P.PP_GAMMA_CLIMB_MAX])
-            ps[P.PS_I_GAMMA] = _clip(ps[P.PS_THETA_CMD] - ps[P.PS_AOA] - g0, -0.1, 0.1)
+    elif mode == MODE_LIFTOFF and h_main > pp[P.PP_H_CLIMB]:
+        mode = _enter(ps, MODE_CLIMB_OUT, t)
+        # bumpless: the climb starts at the present flight path and pitch command
+        g0 = _clip(gamma, 0.0, pp[P.PP_GAMMA_CLIMB_MAX])
+        ps[P.PS_I_CLIMB] = _clip(g0 - pp[P.PP_K_CLIMB_SPEED] * (airspeed - pp[P.PP_V_CLIMB]),
+                                 0.0, pp[P.PP_GAMMA_CLIMB_MAX])
+        ps[P.PS_I_GAMMA] = _clip(ps[P.PS_THETA_CMD] - ps[P.PS_AOA] - g0, -_GAMMA_I_MAX_RAD,
+                                 _GAMMA_I_MAX_RAD)
 
     # ---- commands --------------------------------------------------------------------
     airborne_law = (mode == MODE_APPROACH or mode == MODE_FLARE or mode == MODE_DECRAB
@@ -534,10 +571,8 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
     if airborne_law:
         # heading command: crab (into the wind) or wing-low (runway heading, any excess
         # beyond the usable sideslip as crab); filtered
-        if mode == MODE_LIFTOFF or mode == MODE_CLIMB_OUT:
-            target = psi_crab
-            tau = pp[P.PP_TAU_HEADING]
-        elif pp[P.PP_TECHNIQUE] > 0.5 and mode != MODE_DECRAB:
+        if mode == MODE_LIFTOFF or mode == MODE_CLIMB_OUT or (
+                pp[P.PP_TECHNIQUE] == P.TECHNIQUE_CRAB and mode != MODE_DECRAB):
             target = psi_crab
             tau = pp[P.PP_TAU_HEADING]
         else:
@@ -545,20 +580,21 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             tau = pp[P.PP_TAU_DECRAB] if mode == MODE_DECRAB else pp[P.PP_TAU_HEADING]
         psi_c = _lowpass(ps, P.PS_PSI_CMD, target, dt, tau)
         lat = (-math.sin(psi_c) * vax + math.cos(psi_c) * vay) / vref
-        beta_req = math.asin(_clip(lat, -0.9, 0.9))
+        beta_req = math.asin(_clip(lat, -_SIN_BETA_MAX, _SIN_BETA_MAX))
         phi_lo, phi_hi = _bank_limits(pp, h_cg, sth, cth)
-        _air_lateral(pp, ps, cmd, x[1], vy, phi, psi, p, r, beta, beta_req, qbar, ks,
-                     phi_lo, phi_hi, dt)
+        _air_lateral(pp, ps, cmd, x[L.X_P_RWY_M + 1], vy, phi, psi, p, r, beta, beta_req,
+                     qbar, ks, phi_lo, phi_hi, dt)
         cmd[L.A_STEER_RAD] = 0.0
         cmd[L.A_BRAKE_LEFT] = 0.0
         cmd[L.A_BRAKE_RIGHT] = 0.0
-        vgc = max(vg, 1.0)
+        vgc = max(vg, _SPEED_MIN_MPS)
         if mode == MODE_APPROACH:
-            h_gp = (pp[P.PP_X_AIM_M] - x[0]) * pp[P.PP_TAN_GS]
+            h_gp = (pp[P.PP_X_AIM_M] - x[L.X_P_RWY_M]) * pp[P.PP_TAN_GS]
             hdot_cmd = _clip(-vgc * pp[P.PP_TAN_GS] + pp[P.PP_K_PATH] * (h_gp - h_main),
-                             -5.0, 3.0)
+                             _HDOT_CMD_MIN_MPS, _HDOT_CMD_MAX_MPS)
             gamma_cmd = math.atan2(hdot_cmd, vgc)
-            theta_cmd = _flight_path_pitch(pp, ps, gamma_cmd, gamma, -0.25, 0.3, dt)
+            theta_cmd = _flight_path_pitch(pp, ps, gamma_cmd, gamma, _THETA_APP_MIN_RAD,
+                                           _THETA_APP_MAX_RAD, dt)
             # approach speed, reduced to the threshold speed on short final
             v_cmd = pp[P.PP_V_APP]
             if v_cmd > pp[P.PP_V_THRESHOLD]:
@@ -570,22 +606,23 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             di = pp[P.PP_KI_SPEED] * e_v * dt
             thr = ps[P.PS_I_THR] + pp[P.PP_K_SPEED] * e_v \
                 + pp[P.PP_K_THR_GAMMA] * (gamma_cmd + math.atan(pp[P.PP_TAN_GS]))
-            if not ((thr >= 1.0 and di > 0.0) or (thr <= 0.0 and di < 0.0)):
-                ps[P.PS_I_THR] = _clip(ps[P.PS_I_THR] + di, 0.0, 1.0)
-            cmd[L.A_THROTTLE] = _clip(thr, 0.0, 1.0)
+            if not ((thr >= _FULL and di > 0.0) or (thr <= 0.0 and di < 0.0)):
+                ps[P.PS_I_THR] = _clip(ps[P.PS_I_THR] + di, 0.0, _FULL)
+            cmd[L.A_THROTTLE] = _clip(thr, 0.0, _FULL)
         elif mode == MODE_FLARE or mode == MODE_DECRAB:
             k = _clip((airspeed - pp[P.PP_V_FLOAT] - gust_add) / pp[P.PP_DV_FLOAT], 0.0, 1.0)
             hdot_cmd = -(h_main - k * pp[P.PP_H_FLOAT]) / pp[P.PP_TAU_FLARE] \
                 - (1.0 - k) * pp[P.PP_SINK_TD]
             gamma_cmd = math.atan2(hdot_cmd, vgc)
             # while floating fast the pitch may go below the touchdown minimum
-            th_lo = pp[P.PP_THETA_FLARE_MIN] - k * (pp[P.PP_THETA_FLARE_MIN] + 0.035)
+            th_lo = pp[P.PP_THETA_FLARE_MIN] - k * (pp[P.PP_THETA_FLARE_MIN] - _THETA_FLOAT_MIN_RAD)
             theta_cmd = _flight_path_pitch(pp, ps, gamma_cmd, gamma, th_lo,
                                            pp[P.PP_THETA_FLARE_MAX], dt)
             # power to idle over the flare (in proportion to the height left, at most at
             # the flare's throttle rate; at once while floating fast), and in any case over
             # three flare time constants (a flare held off by turbulence does not keep power)
-            fade = _clip(1.0 - (t - ps[P.PS_T_FLARE]) / (3.0 * pp[P.PP_TAU_FLARE]), 0.0, 1.0)
+            fade = _clip(1.0 - (t - ps[P.PS_T_FLARE]) / (_FLARE_FADE_TAUS * pp[P.PP_TAU_FLARE]),
+                         0.0, 1.0)
             thr_h = ps[P.PS_THR_FLARE] * _clip(h_main / ps[P.PS_H_FLARE], 0.0, 1.0) \
                 * (1.0 - k) * fade
             ps[P.PS_THR_CMD] = max(_toward(ps[P.PS_THR_CMD], 0.0,
@@ -605,7 +642,7 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             ps[P.PS_I_CLIMB] = _clip(ps[P.PS_I_CLIMB] + pp[P.PP_KI_CLIMB_SPEED] * e_v * dt,
                                      0.0, gmax)
             gamma_cmd = _clip(ps[P.PS_I_CLIMB] + pp[P.PP_K_CLIMB_SPEED] * e_v, 0.0, gmax)
-            theta_cmd = _flight_path_pitch(pp, ps, gamma_cmd, gamma, -0.1,
+            theta_cmd = _flight_path_pitch(pp, ps, gamma_cmd, gamma, _THETA_CLIMB_MIN_RAD,
                                            pp[P.PP_THETA_CLIMB_MAX], dt)
             ps[P.PS_THR_CMD] = _toward(ps[P.PS_THR_CMD], pp[P.PP_THR_TO],
                                        pp[P.PP_THR_RATE_TO] * dt)
@@ -616,8 +653,8 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
         return mode
 
     # on (or at) the ground
-    e_psi = _ground_lateral(pp, ps, cmd, x[1], vy, vg, phi, psi, p, r, beta, ks, c_nose,
-                            mode != MODE_TOUCHDOWN
+    e_psi = _ground_lateral(pp, ps, cmd, x[L.X_P_RWY_M + 1], vy, vg, phi, psi, p, r, beta, ks,
+                            c_nose, mode != MODE_TOUCHDOWN
                             or t - ps[P.PS_T_MODE] > pp[P.PP_T_BANK_HOLD], dt)
     if mode == MODE_TOUCHDOWN:
         cmd[L.A_THROTTLE] = 0.0
@@ -649,14 +686,14 @@ def pilot_step(pp: Arr, ps: Arr, t: float, dt: float, x: Arr, y: Arr, act: Arr,
             cmd[L.A_FLAP_RAD] = 0.0
         if braking:
             # ease the brakes toward the stop so the airplane does not rock back
-            b_max = pp[P.PP_BRAKE_MAX] * _clip(vg / pp[P.PP_V_BRAKE_TAPER], 0.25, 1.0)
+            b_max = pp[P.PP_BRAKE_MAX] * _clip(vg / pp[P.PP_V_BRAKE_TAPER], _BRAKE_AT_REST, 1.0)
             ps[P.PS_BRAKE] = _toward(ps[P.PS_BRAKE], b_max, pp[P.PP_BRAKE_RATE] * dt)
     elif mode == MODE_STOPPED:
         cmd[L.A_THROTTLE] = 0.0
         cmd[L.A_ELEVATOR_RAD] = ps[P.PS_ELEV_CMD]
         # parking brake, applied at the brake rate (at once it rocks the airplane back on
         # its nose strut's rebound, onto the tail with an aft CG)
-        ps[P.PS_BRAKE] = _toward(ps[P.PS_BRAKE], 1.0, pp[P.PP_BRAKE_RATE] * dt)
+        ps[P.PS_BRAKE] = _toward(ps[P.PS_BRAKE], _FULL, pp[P.PP_BRAKE_RATE] * dt)
         cmd[L.A_STEER_RAD] = 0.0
         cmd[L.A_BRAKE_LEFT] = ps[P.PS_BRAKE]
         cmd[L.A_BRAKE_RIGHT] = ps[P.PS_BRAKE]
