@@ -37,8 +37,8 @@ def test_not_finite_inputs_leave_the_commands_alone() -> None:
     mode = pilot_step(pp, ps, 0.0, 0.005, x, y, act, cmd)
     assert mode == P.MODE_APPROACH and np.all(np.isfinite(cmd))
     before_cmd, before_ps = cmd.copy(), ps.copy()
-    for arr, idx in ((x, 2), (x, 7), (y, L.Y_AIRSPEED_MPS), (y, L.Y_BETA_RAD),
-                     (y, L.Y_LOAD_FACTOR + 1)):
+    for arr, idx in ((x, L.X_P_RWY_M + 2), (x, L.X_EULER_RAD + 1), (y, L.Y_AIRSPEED_MPS),
+                     (y, L.Y_BETA_RAD), (y, L.Y_LOAD_FACTOR + 1)):
         saved = arr[idx]
         for bad in (np.nan, np.inf):
             arr[idx] = bad
