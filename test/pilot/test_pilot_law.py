@@ -207,10 +207,10 @@ def test_the_rollout_eases_the_aft_elevator_before_the_nose_wheel_lifts_off() ->
 
 
 def test_once_stopped_the_elevator_stays_and_the_brakes_come_on_at_their_rate() -> None:
-    """Monte Carlo case i0044 (CG 0.066 m aft): the stop used to put the elevator back to
-    the full rollout value and the brakes on at once, and the airplane rocked back onto its
-    tail; now the elevator stays where the rollout's pitch loop had it, the brakes rise at
-    the brake rate, and nothing strikes."""
+    """Monte Carlo case i0044 (CG 0.066 m aft), which rocks back onto its tail if the stop
+    puts the elevator back to the full rollout value and the brakes on at once: the elevator
+    stays where the rollout's pitch loop had it, the brakes rise at the brake rate, and
+    nothing strikes."""
     r = run_scenario(_mc_case('s20240601_i0044'))
     s = r.summary.to_dict()
     t = r.history.time_s
