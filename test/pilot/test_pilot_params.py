@@ -13,7 +13,6 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
-from pilot_support import scenario
 
 from terminal_sim_ros.core.config import Section
 from terminal_sim_ros.core.errors import ConfigError
@@ -33,6 +32,8 @@ from terminal_sim_ros.pilot.params import (
     spec_of,
 )
 from terminal_sim_ros.runner import make_simulation
+
+from pilot_support import scenario
 
 DOCS = Path(__file__).resolve().parents[2] / 'docs' / 'pilot_keys.md'
 SETTINGS = list(settings())
