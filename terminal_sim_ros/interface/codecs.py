@@ -580,7 +580,7 @@ class StateDecoder:
 
 def wind_inputs(x: Arr, v_air_body_mps: Arr) -> tuple[Arr, float, float]:
     """What ``wind_step`` reads: position (rwy, m), height above the runway (m, ``-z``, as
-    runner.run_loop passes it) and airspeed (m/s, as the model computes it)."""
+    the session loop passes it) and airspeed (m/s, as the model computes it)."""
     airspeed = air_velocity(float(v_air_body_mps[0]), float(v_air_body_mps[1]),
                             float(v_air_body_mps[2]))[2]
     p = np.array(x[L.X_P_RWY_M:L.X_P_RWY_M + 3])

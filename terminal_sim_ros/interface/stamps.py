@@ -2,7 +2,7 @@
 
 ROS stamps are integer nanoseconds of simulation time, split into ``sec``/``nanosec`` as
 builtin_interfaces/Time does. The offline loop's clock is ``t = k dt``
-(:func:`terminal_sim_ros.runner.run_loop`) and a stamp is that time rounded to the
+(:func:`terminal_sim_ros.session.loop.run_periods`) and a stamp is that time rounded to the
 nanosecond, so a stamp on the step grid gives back the float the core's clock holds.
 Plain numpy; every function takes one value or arrays of many.
 """

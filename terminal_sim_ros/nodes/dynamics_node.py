@@ -224,7 +224,7 @@ class DynamicsNode(Node, ManagedNode):
         loop = self.loop
         self.diag.set(Diagnostics.OK, 'warming up')
         self.diag.publish()
-        loop.warm_up_periods()               # before discovery and before the clock starts
+        loop.warm_up()                       # before discovery and before the clock starts
         sim = loop.sim
         specs = tuple(s for s in T.contract(sim.leg_names, sim.point_names)
                       if s.publisher == 'dynamics')

@@ -2,7 +2,7 @@
 
 For each ``/aircraft/odom`` + ``/aircraft/airspeed`` pair of stamp ``t_k`` it advances the
 scenario's wind model by one call, as the offline loop does once per control period
-(:func:`terminal_sim_ros.runner.run_loop`)::
+(:func:`terminal_sim_ros.session.loop.run_periods`)::
 
     wind_step(params, state, t_k, p_rwy, -z_rwy, airspeed, t_k - t_(k-1) (0 the first), out)
 

@@ -1,6 +1,6 @@
 """The scenario's built-in pilot (autoland or take-off) as a controller object.
 
-The compiled loop flies this law inside :func:`terminal_sim_ros.session.loop.run_loop`;
+The compiled loop flies this law inside :func:`terminal_sim_ros.session.loop.run_periods`;
 :class:`Autoland` is the same compiled :func:`~terminal_sim_ros.pilot.law.pilot_step` behind
 the :class:`~terminal_sim_ros.session.controller.Controller` protocol, for the period-by-period
 paths: the autoland node of the graph, and offline as a reference for Python controllers.

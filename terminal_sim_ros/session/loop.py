@@ -7,16 +7,17 @@ the airplane and whatever flies it, offline and in the node graph alike:
    the wind at the airplane (at the start of the run the wind first, then ``yk``, so the
    first outputs see the first wind);
 2. the controller sets the commands from the state and ``yk`` (the built-in pilot law
-   inside :func:`run_loop`, a Python controller or a ROS node outside it);
+   inside :func:`run_periods`, a Python controller or a ROS node outside it);
 3. :func:`take_steps`: the period's integration steps with the commands and the wind held,
    a history row per step, the stop rule (the run ends ``hold_after_stop_s`` after the
    first stop event);
 4. at the end, :func:`finish_row`: the outputs of the last state and the last row.
 
-:func:`run_loop` strings these together for a whole run inside one compiled call (offline
-runs and sweeps); :class:`terminal_sim_ros.session.Session` calls the same three functions
-period by period from Python (a Python controller, the dynamics node). Both therefore give
-the same numbers for the same commands.
+:func:`run_periods` strings these together and is the one compiled entry: the whole run in
+one call (offline runs and sweeps, the pilot law inside), or one period a call from Python
+(:class:`terminal_sim_ros.session.Session` with a Python controller, the dynamics node). Every
+path so runs the same machine code and gives the same numbers for the same commands (two
+compilations of the model could contract a multiply-add differently).
 
 History rows are t, x, act, y, env, cmd at a step's start, or, with ``ycols`` not empty,
 only t, x and the outputs ``y[ycols]`` (a summary-only run,
@@ -138,28 +139,39 @@ def finish_row(k: int, t: float, x: Arr, act: Arr, env: Arr, cmd: Arr, p: Arr,
 
 
 @njit(cache=True, error_model='numpy')
-def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0: float,
-             dt: float, n_steps: int, hold_after_stop_s: float, y: Arr, events: Arr,
-             n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, wparams: Arr,
-             wstate: Arr, wout: Arr, pilot_on: bool, pparams: Arr, pstate: Arr,
-             mode_events: Arr, substeps: int, yk: Arr, ycols: IArr, ls: Arr
-             ) -> tuple[int, int, int]:
-    """A whole run: up to ``n_steps`` steps, period by period (see the module docstring),
-    with the pilot law setting the commands when ``pilot_on`` (else the commands hold).
+def run_periods(k0: int, max_periods: int, begin_first: bool, x: Arr, act: Arr, cmd: Arr,
+                env: Arr, p: Arr, aero: AeroArrays, t0: float, dt: float, n_steps: int,
+                hold_after_stop_s: float, y: Arr, events: Arr, n_events: int, peaks: Arr,
+                work: Arr, ywork: Arr, hist: Arr, wparams: Arr, wstate: Arr, wout: Arr,
+                wind_in_process: bool, pilot_on: bool, pparams: Arr, pstate: Arr,
+                mode_events: Arr, n_modes: int, substeps: int, yk: Arr, ycols: IArr, ls: Arr
+                ) -> tuple[int, int, int, int]:
+    """The loop from step ``k0``, period by period (see the module docstring): the one
+    compiled entry of every path, so that each runs the same machine code.
 
-    Each change of the pilot's mode is a row (time, mode) of ``mode_events``. Returns the
-    steps taken (-1 - k on a NaN at step k), the count of events and the count of mode
-    changes; row ``taken`` of ``hist`` is the last state.
+    With ``begin_first`` the period at ``k0`` is begun first (step 1); then up to
+    ``max_periods`` periods are flown: the pilot law sets the commands when ``pilot_on``
+    (else they hold), the steps are taken, and the next period is begun. So
+    ``max_periods = 0`` only begins a period (a controller outside then answers it),
+    ``begin_first = False, max_periods = 1`` steps the period a controller answered and
+    begins the next, and a large ``max_periods`` runs to the end. At the end (the duration,
+    or ``hold_after_stop_s`` after the first stop event) the last row is written.
+
+    Each change of the pilot's mode is a row (time, mode) of ``mode_events`` (``n_modes``
+    so far). Returns the steps taken so far (on a NaN: the step whose state became NaN),
+    the count of events, the count of mode changes and the status (:data:`RUNNING`,
+    :data:`STOPPED` once the run has ended, :data:`DIVERGED`).
     """
-    mode = -1
-    n_modes = 0
     dt_ctrl = dt * substeps
-    k = 0
-    while k < n_steps:
-        t = t0 + k * dt if k > 0 else t0
-        period_start(k, t, dt_ctrl, x, act, env, p, aero, work, y, yk, wparams, wstate, wout,
-                     True)
+    k = k0
+    if begin_first:
+        period_start(k, t0 + k * dt, dt_ctrl, x, act, env, p, aero, work, y, yk, wparams,
+                     wstate, wout, wind_in_process)
+    mode = int(mode_events[n_modes - 1, 1]) if n_modes > 0 else -1
+    periods = 0
+    while periods < max_periods:
         if pilot_on:
+            t = t0 + k * dt
             new_mode = pilot_step(pparams, pstate, t, dt_ctrl, x, yk, act, cmd)
             if new_mode != mode and n_modes < mode_events.shape[0]:
                 mode_events[n_modes, 0] = t
@@ -171,9 +183,11 @@ def run_loop(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t0:
                                          aero, y, events, n_events, peaks, work, ywork, hist,
                                          ycols, ls)
         if status == DIVERGED:
-            return -1 - k, n_events, n_modes
-        if status == STOPPED:
-            break
-    finish_row(k, t0 + k * dt if k > 0 else t0, x, act, env, cmd, p, aero, work, y, hist,
-               ycols)
-    return k, n_events, n_modes
+            return k, n_events, n_modes, DIVERGED
+        if status == STOPPED or k >= n_steps:
+            finish_row(k, t0 + k * dt, x, act, env, cmd, p, aero, work, y, hist, ycols)
+            return k, n_events, n_modes, STOPPED
+        period_start(k, t0 + k * dt, dt_ctrl, x, act, env, p, aero, work, y, yk, wparams,
+                     wstate, wout, wind_in_process)
+        periods += 1
+    return k, n_events, n_modes, RUNNING

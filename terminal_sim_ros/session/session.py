@@ -29,10 +29,8 @@ import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.errors import ConfigError, NumericalError, TerminalSimError
-from terminal_sim_ros.core.integrator import step
 from terminal_sim_ros.core.limits import check_history
 from terminal_sim_ros.core.metrics import summarize, summary_outputs
-from terminal_sim_ros.core.model import derivatives
 from terminal_sim_ros.core.simulation import History, Simulation
 from terminal_sim_ros.core.trim import TrimResult
 from terminal_sim_ros.interface.commands import CommandLimits, filter_command
@@ -41,7 +39,7 @@ from terminal_sim_ros.scenario import Scenario, initial_condition
 from terminal_sim_ros.session import loop as LP
 from terminal_sim_ros.session.controller import Controller, Observation
 from terminal_sim_ros.session.summary import ModeChange, RunSummary
-from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind, wind_step
+from terminal_sim_ros.wind.step import OUT_SIZE, init_wind_state, pack_wind
 
 Arr = npt.NDArray[np.float64]
 IArr = npt.NDArray[np.int64]
@@ -170,6 +168,7 @@ class Session:
         self.ls = np.full(LP.N_LOOP_STATE, -1.0)
         self.pstate = self._pstate0.copy()
         self.mode_events = np.zeros((MAX_MODE_EVENTS, 2))
+        self.n_modes = 0
         self.k = 0                         # integration steps taken
         self.finished = False
         self.failure = ''
@@ -214,12 +213,27 @@ class Session:
             self.modes.append((self.time_s, mode))
 
     # --- period by period ----------------------------------------------------------------
-    def _begin_period(self) -> None:
+    def _periods(self, max_periods: int, begin_first: bool, pilot_on: bool
+                 ) -> tuple[int, int]:
+        """:func:`~terminal_sim_ros.session.loop.run_periods` on this session's arrays from
+        the current step; returns the steps it took and the status."""
         sim = self.sim
+        k0 = self.k
+        k, n_ev, n_modes, status = LP.run_periods(
+            k0, max_periods, begin_first, sim.x, sim.act, sim.cmd, sim.env, sim.p,
+            sim.aero_arrays, 0.0, self.dt_s, self.n_steps, self.stop_hold_s, sim.y,
+            sim.events, sim.n_events, sim.peaks, sim.work, sim.ywork, self.hist, self.wparams,
+            self.wstate, self.wout, self.wind_in_process, pilot_on, self.pparams, self.pstate,
+            self.mode_events, self.n_modes, self.substeps, self.yk, self.ycols, self.ls)
+        sim.n_events = n_ev
+        self.n_modes = n_modes
+        self.k = k
         sim.time_s = self.time_s
-        LP.period_start(self.k, self.time_s, self.period_s, sim.x, sim.act, sim.env, sim.p,
-                        sim.aero_arrays, sim.work, sim.y, self.yk, self.wparams, self.wstate,
-                        self.wout, self.wind_in_process)
+        return k - k0, status
+
+    def _begin_period(self) -> None:
+        self.sim.time_s = self.time_s
+        self._periods(0, True, False)
 
     def advance(self) -> int:
         """Take the current period's steps with the held commands and wind; return how many.
@@ -229,31 +243,14 @@ class Session:
         """
         if self.finished:
             return 0
-        sim = self.sim
-        k0 = self.k
-        n = min(self.substeps, self.n_steps - k0)
         t0 = time.perf_counter()
-        k, n_ev, status = LP.take_steps(
-            k0, n, 0.0, self.dt_s, self.stop_hold_s, sim.x, sim.act, sim.cmd, sim.env, sim.p,
-            sim.aero_arrays, sim.y, sim.events, sim.n_events, sim.peaks, sim.work, sim.ywork,
-            self.hist, self.ycols, self.ls)
-        sim.n_events = n_ev
+        taken, status = self._periods(1, False, False)
         if status == LP.DIVERGED:
-            self.k = k
-            self.failure = f'the state became NaN at t = {k * self.dt_s:.3f} s (step {k})'
-            self.finished = True
-            self.wall_s += time.perf_counter() - t0
-            return k - k0
-        self.k = k
-        sim.time_s = self.time_s
-        if status == LP.STOPPED or k >= self.n_steps:
-            LP.finish_row(k, self.time_s, sim.x, sim.act, sim.env, sim.cmd, sim.p,
-                          sim.aero_arrays, sim.work, sim.y, self.hist, self.ycols)
-            self.finished = True
-        else:
-            self._begin_period()
+            self.failure = (f'the state became NaN at t = {self.k * self.dt_s:.3f} s '
+                            f'(step {self.k})')
+        self.finished = status != LP.RUNNING
         self.wall_s += time.perf_counter() - t0
-        return k - k0
+        return taken
 
     @property
     def final_row_published(self) -> bool:
@@ -299,7 +296,6 @@ class Session:
         """The rest of the run in one compiled call: the scenario's pilot flies (if any),
         else the commands hold."""
         global _LOOP_READY
-        sim = self.sim
         if self.k != 0:
             raise RuntimeError('Session.run starts at t = 0 (reset() first)')
         self.hist = _history_rows(self.n_steps + 1, self.hist.shape[1])
@@ -309,59 +305,31 @@ class Session:
         self.warm_up()
         _LOOP_READY = True
         t0 = time.perf_counter()
-        taken, n_ev, n_modes = LP.run_loop(
-            sim.x, sim.act, sim.cmd, sim.env, sim.p, sim.aero_arrays, 0.0, self.dt_s,
-            self.n_steps, self.stop_hold_s, sim.y, sim.events, sim.n_events, sim.peaks,
-            sim.work, sim.ywork, self.hist, self.wparams, self.wstate, self.wout,
-            self.pilot_on, self.pparams, self.pstate, self.mode_events, self.substeps,
-            self.yk, self.ycols, self.ls)
+        _, status = self._periods(self.n_steps + 1, True, self.pilot_on)
         self.wall_s = time.perf_counter() - t0
-        if taken < 0:
+        if status == LP.DIVERGED:
             raise NumericalError(f'{self.scenario.name}: the state became NaN at step '
-                                 f'{-taken - 1}')
-        sim.n_events = n_ev
-        self.k = taken
-        sim.time_s = self.time_s
+                                 f'{self.k}')
         self.finished = True
         self._compiled_pilot = self.pilot_on
         if self.pilot_on:
             self.modes = [(float(self.mode_events[i, 0]),
                            MODE_NAMES.get(int(self.mode_events[i, 1]), '?'))
-                          for i in range(n_modes)]
+                          for i in range(self.n_modes)]
         return self.result()
 
     def warm_up(self) -> None:
-        """Compile (or load from numba's cache) the loop's calls, on copies, so that wall
-        times exclude it."""
-        sim = self.sim
-        c = np.copy
-        LP.run_loop(c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p, sim.aero_arrays, 0.0,
-                    self.dt_s, 0, -1.0, c(sim.y), c(sim.events), 0, c(sim.peaks), c(sim.work),
-                    c(sim.ywork), c(self.hist[:1]), self.wparams, c(self.wstate), c(self.wout),
-                    self.pilot_on, self.pparams, c(self.pstate), c(self.mode_events),
-                    self.substeps, c(sim.y), self.ycols, c(self.ls))
-
-    def warm_up_periods(self) -> None:
-        """Compile (or load) the period-by-period calls, on copies (the dynamics node does
+        """Compile (or load from numba's cache) the loop and the model as a caller from
+        Python uses them, on copies, so that wall times exclude it (the dynamics node does
         this before it waits for the graph)."""
         sim = self.sim
         c = np.copy
-        nx = len(sim.x)
-        wind_step(self.wparams, c(self.wstate), 0.0, c(sim.x), 1.0, 30.0, 0.0, c(self.wout))
-        derivatives(c(sim.x), c(sim.act), c(sim.env), sim.p, sim.aero_arrays, np.zeros(nx),
-                    c(sim.y), True)
-        step(c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p, sim.aero_arrays, 0.0,
-             self.dt_s, c(sim.y), c(sim.events), 0, c(sim.peaks), c(sim.work), c(sim.ywork),
-             False)
-        hist = c(self.hist[:2])
-        LP.period_start(1, self.period_s, self.period_s, c(sim.x), c(sim.act), c(sim.env),
-                        sim.p, sim.aero_arrays, c(sim.work), c(sim.y), c(self.yk),
-                        self.wparams, c(self.wstate), c(self.wout), self.wind_in_process)
-        LP.take_steps(0, 0, 0.0, self.dt_s, -1.0, c(sim.x), c(sim.act), c(sim.cmd), c(sim.env),
-                      sim.p, sim.aero_arrays, c(sim.y), c(sim.events), 0, c(sim.peaks),
-                      c(sim.work), c(sim.ywork), hist, self.ycols, c(self.ls))
-        LP.finish_row(0, 0.0, c(sim.x), c(sim.act), c(sim.env), c(sim.cmd), sim.p,
-                      sim.aero_arrays, c(sim.work), c(sim.y), hist, self.ycols)
+        LP.run_periods(0, 0, True, c(sim.x), c(sim.act), c(sim.cmd), c(sim.env), sim.p,
+                       sim.aero_arrays, 0.0, self.dt_s, 0, -1.0, c(sim.y), c(sim.events), 0,
+                       c(sim.peaks), c(sim.work), c(sim.ywork), c(self.hist[:1]), self.wparams,
+                       c(self.wstate), c(self.wout), self.wind_in_process, self.pilot_on,
+                       self.pparams, c(self.pstate), c(self.mode_events), 0, self.substeps,
+                       c(sim.y), self.ycols, c(self.ls))
 
     # --- results -------------------------------------------------------------------------
     def history(self) -> History:

@@ -66,10 +66,10 @@ def offline(name: str, duration_s: float | None = None) -> tuple[RunResult, Simu
 def pilot_view_rows(result: RunResult, sim: Simulation) -> Rows:
     """What the offline loop's wind and pilot read at each control period, as rows.
 
-    runner.run_loop evaluates, at each period start, the outputs ``yk`` of the state ``x_k``
-    with the actuators at that instant (row k - 1's, recorded at its step's end) in the wind
-    in force (row k - 1's); at k = 0 with the initial actuators in the initial wind. These
-    are the rows a lockstep dynamics node publishes.
+    session.loop.run_periods evaluates, at each period start, the outputs ``yk`` of the
+    state ``x_k`` with the actuators at that instant (row k - 1's, recorded at its step's
+    end) in the wind in force (row k - 1's); at k = 0 with the initial actuators in the
+    initial wind. These are the rows a lockstep dynamics node publishes.
     """
     h = result.history
     ks = np.arange(0, len(h.time_s) - 1, result.substeps)
