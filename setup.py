@@ -26,6 +26,24 @@ INSTALL_REQUIRES = [
     'pyarrow>=14',
     'pandas>=2.0',
 ]
+# the rosdep key of each of them, which package.xml declares (exec_depend) so that
+# `rosdep install --from-paths src` installs it on a ROS machine: the keys of ROS's rosdistro
+# (rosdep/python.yaml) where they exist, else the pip keys of rosdep/terminal_sim_ros.yaml in
+# this repository (the same pip distributions; docs/ros.md says how to register the file)
+ROSDEP_KEYS = {
+    'numpy': 'python3-numpy',
+    'numba': 'python3-numba',
+    'scipy': 'python3-scipy',
+    'pyyaml': 'python3-yaml',
+    'rosbags': 'python3-rosbags-pip',
+    'mcap': 'python3-mcap-pip',
+    'zstandard': 'python3-zstandard-pip',
+    'matplotlib': 'python3-matplotlib',
+    'threadpoolctl': 'python3-threadpoolctl-pip',
+    'dask': 'python3-dask-distributed-pip',
+    'pyarrow': 'python3-pyarrow-pip',
+    'pandas': 'python3-pandas',
+}
 # the ROS 2 nodes' rclpy and message packages: a sourced ROS 2 installation provides them, or
 # these wheels do (requirements-ros.txt, the same list); the rest of the package runs without
 EXTRAS_REQUIRE = {

@@ -6,7 +6,11 @@ the standard library nor the package itself must come from a requirement in setu
 ``install_requires``, or the ``ros`` extra for rclpy and the ROS message packages (wheels named
 ``ros-<package>``), which only the nodes may import and which a ROS 2 installation provides
 instead through package.xml. requirements.txt and requirements-ros.txt, which the Makefile
-installs, must list what setup.py lists. A last test proves that the checker catches an
+installs, must list what setup.py lists. package.xml, what ``rosdep install`` reads on a ROS
+machine, declares every runtime dependency by its rosdep key: each ``install_requires`` entry
+by the key setup.py's ``ROSDEP_KEYS`` gives it (a ``-pip`` key missing from ROS's rosdistro is
+defined in rosdep/terminal_sim_ros.yaml, installing that very distribution), and every ROS
+package the nodes and the launch file import. A last test proves that the checker catches an
 undeclared import.
 """
 
@@ -17,7 +21,9 @@ import sys
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Any
 
+import yaml
 from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 
@@ -54,14 +60,20 @@ def package_imports() -> dict[str, list[str]]:
     return found
 
 
+def setup_literals() -> dict[str, object]:
+    """The literal module-level assignments of setup.py, from its syntax tree."""
+    tree = ast.parse((REPO / 'setup.py').read_text())
+    return {node.targets[0].id: ast.literal_eval(node.value) for node in tree.body
+            if isinstance(node, ast.Assign) and len(node.targets) == 1
+            and isinstance(node.targets[0], ast.Name)
+            and node.targets[0].id in ('INSTALL_REQUIRES', 'EXTRAS_REQUIRE', 'ROSDEP_KEYS')}
+
+
 def setup_requirements() -> tuple[list[str], dict[str, list[str]]]:
     """``INSTALL_REQUIRES`` and ``EXTRAS_REQUIRE`` of setup.py, read from its syntax tree (the
     literals it passes to ``setup()``)."""
     tree = ast.parse((REPO / 'setup.py').read_text())
-    values = {node.targets[0].id: ast.literal_eval(node.value) for node in tree.body
-              if isinstance(node, ast.Assign) and len(node.targets) == 1
-              and isinstance(node.targets[0], ast.Name)
-              and node.targets[0].id in ('INSTALL_REQUIRES', 'EXTRAS_REQUIRE')}
+    values: Any = setup_literals()
     call = next(node for node in ast.walk(tree) if isinstance(node, ast.Call)
                 and isinstance(node.func, ast.Name) and node.func.id == 'setup')
     passed = {kw.arg: kw.value.id for kw in call.keywords if isinstance(kw.value, ast.Name)}
@@ -135,13 +147,63 @@ def test_requirement_files_list_what_setup_py_lists() -> None:
             == sorted(map(_key, extras[ROS_EXTRA])))
 
 
+def exec_depends() -> list[str]:
+    """The ``exec_depend`` keys of package.xml, in file order."""
+    return [str(e.text).strip() for e in ET.parse(REPO / 'package.xml').getroot()
+            .iter('exec_depend')]
+
+
+def launch_imports() -> set[str]:
+    """The third-party modules the launch files import (the ROS launch packages)."""
+    return set().union(*(third_party_imports(p.read_text())
+                         for p in sorted((REPO / 'launch').glob('*.launch.py'))))
+
+
 def test_package_xml_depends_on_every_ros_package_imported() -> None:
     _, extras = setup_requirements()
     ros = provided(extras[ROS_EXTRA])
-    exec_depends = {e.text for e in ET.parse(REPO / 'package.xml').getroot().iter('exec_depend')}
     imported = {m for m in package_imports() if canonicalize_name(f'ros-{m}') in ros}
     assert imported, 'the nodes import rclpy and message packages'
-    assert imported - exec_depends == set()
+    assert imported - set(exec_depends()) == set()
+    launch = launch_imports()
+    assert {'launch', 'launch_ros', 'ament_index_python'} <= launch
+    assert launch - set(exec_depends()) == set()
+
+
+def test_package_xml_declares_install_requires_by_rosdep_key() -> None:
+    install, extras = setup_requirements()
+    keys: Any = setup_literals()['ROSDEP_KEYS']
+    names = [canonicalize_name(Requirement(line).name) for line in install]
+    assert sorted(names) == sorted(canonicalize_name(k) for k in keys)
+    declared = exec_depends()
+    assert len(declared) == len(set(declared)), 'an exec_depend appears twice'
+    assert set(keys.values()) <= set(declared)
+    # nothing else: every exec_depend is a requirement's key or a ROS package imported
+    ros = {m for m in package_imports() if canonicalize_name(f'ros-{m}') in
+           provided(extras[ROS_EXTRA])} | launch_imports()
+    assert set(declared) - set(keys.values()) - ros == set()
+    # the keys follow rosdep's naming: python3-<name>, -pip when pip installs it
+    assert all(k.startswith('python3-') for k in keys.values()), keys
+
+
+def test_pip_keys_not_in_rosdistro_are_defined_here() -> None:
+    """The ``-pip`` keys of rosdep/terminal_sim_ros.yaml install the distributions they
+    stand for (their pip packages, on Debian and Ubuntu), and each is a key package.xml
+    uses; python3-rosbags-pip is rosdistro's own (rosdep/python.yaml)."""
+    keys: Any = setup_literals()['ROSDEP_KEYS']
+    rules = yaml.safe_load((REPO / 'rosdep' / 'terminal_sim_ros.yaml').read_text())
+    install, _ = setup_requirements()
+    extras = {canonicalize_name(Requirement(line).name): {canonicalize_name(e) for e in
+                                                          Requirement(line).extras}
+              for line in install}
+    by_key = {key: canonicalize_name(dist) for dist, key in keys.items()}
+    ours = {k for k in by_key if k.endswith('-pip')} - {'python3-rosbags-pip'}
+    assert set(rules) == ours
+    for key, rule in rules.items():
+        dist = by_key[key]
+        for os_name in ('debian', 'ubuntu'):
+            packages = {canonicalize_name(p) for p in rule[os_name]['pip']['packages']}
+            assert packages == {dist} | extras[dist], (key, os_name, packages)
 
 
 def test_the_check_names_an_undeclared_import() -> None:
