@@ -45,6 +45,9 @@ dynamics_node:
     # write the run summary (the JSON of terminal-sim sim --json) to this file at the end;
     # '' for none
     summary_file: ''
+    # publish /clock, the graph's simulation time; false for every airplane but one when
+    # several (each in its namespace) share a graph: ROS has one /clock per graph
+    publish_clock: true
     # at the end (or on an error): wall seconds to wait for the last /diagnostics status and
     # states to be acknowledged by their subscribers (a sparse topic's ack can take ~1.5 s)
     exit_ack_timeout_s: 2.0

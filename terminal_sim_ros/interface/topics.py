@@ -1,11 +1,15 @@
 """The topic contract: names, standard message types, frames and offered QoS.
 
 The live nodes publish these topics, the recorder and the offline runner write them into
-bags and the reader reads them back, so all import them from here. Names are absolute
-(what rosbag2 records for nodes in the root namespace). Every topic of one airplane has a
-relative form (:func:`relative`, ``aircraft/odom``) that a node in a namespace resolves
-under it; ``/clock`` and ``/diagnostics`` are global in ROS and stay absolute.
-:func:`absolute` turns either form back into the recorded name.
+bags and the reader reads them back, so all import them from here. The names below are
+those of an airplane in the root namespace (what rosbag2 records there). The nodes create
+their publishers and subscriptions with the relative form (:func:`relative`,
+``aircraft/odom``), which ROS resolves under the node's namespace: with
+``--ros-args -r __ns:=/plane2`` the odometry is ``/plane2/aircraft/odom``, and several
+airplanes share one graph. ``/clock`` and ``/diagnostics`` are global in ROS and stay
+absolute. :func:`absolute` turns either form back into the root name,
+:func:`in_namespace` gives a topic's name under a namespace and :func:`strip_namespace`
+takes it back out (reading one airplane out of a bag of several).
 """
 
 from __future__ import annotations
@@ -117,6 +121,62 @@ def relative(name: str) -> str:
     absolute (``/clock``)."""
     full = absolute(name)
     return full if full in GLOBAL_TOPICS else full[1:]
+
+
+def namespace_path(namespace: str) -> str:
+    """A namespace as ROS writes it: ``'/'`` for the root (``''`` or ``'/'``), else with one
+    leading slash and no trailing one (``plane2`` -> ``/plane2``).
+
+    Raises:
+        ValueError: not a valid ROS namespace (tokens of letters, digits and ``_``, not
+            starting with a digit, separated by single slashes).
+    """
+    ns = namespace.strip()
+    if ns in ('', '/'):
+        return '/'
+    tokens = ns.strip('/').split('/')
+    for tok in tokens:
+        if not tok or not (tok[0].isalpha() or tok[0] == '_') or not all(
+                c.isascii() and (c.isalnum() or c == '_') for c in tok):
+            raise ValueError(f'{namespace!r} is not a valid ROS namespace (tokens of letters, '
+                             'digits and _, not starting with a digit, separated by /)')
+    return '/' + '/'.join(tokens)
+
+
+def in_namespace(name: str, namespace: str) -> str:
+    """The absolute name of topic ``name`` (root form) for a node in ``namespace``; global
+    topics keep their name (``in_namespace('/aircraft/odom', 'plane2')`` is
+    ``/plane2/aircraft/odom``, ``/clock`` stays ``/clock``)."""
+    rel = relative(name)
+    if rel.startswith('/'):
+        return rel
+    ns = namespace_path(namespace)
+    return f'/{rel}' if ns == '/' else f'{ns}/{rel}'
+
+
+def strip_namespace(name: str, namespace: str) -> str | None:
+    """The root form of ``name`` when it lies in ``namespace`` (its airplane's topic), the
+    global topics as they are, else ``None``."""
+    full = absolute(name)
+    if full in GLOBAL_TOPICS:
+        return full
+    ns = namespace_path(namespace)
+    if ns == '/':
+        return full
+    return full[len(ns):] if full.startswith(ns + '/') else None
+
+
+def namespaces_in(topics: Iterable[str]) -> tuple[str, ...]:
+    """The namespaces that hold an airplane (an odometry topic) among ``topics``, sorted;
+    ``'/'`` for the root."""
+    found = set()
+    for t in topics:
+        full = absolute(t)
+        if full == ODOM:
+            found.add('/')
+        elif full.endswith(ODOM):
+            found.add(full[:-len(ODOM)])
+    return tuple(sorted(found))
 
 
 def legs_in(topics: Iterable[str]) -> tuple[str, ...]:

@@ -36,8 +36,8 @@ if TYPE_CHECKING:
     from rclpy.node import Node
     from rclpy.qos import QoSProfile
 
-DIAGNOSTICS = '/diagnostics'
-HARDWARE_ID = 'terminal_sim_ros'
+DIAGNOSTICS = T.DIAGNOSTICS
+HARDWARE_ID = 'terminal_sim_ros'   # the hardware_id of nodes that fly no airplane (recorder)
 
 # exit codes of our nodes
 EXIT_OK = 0
@@ -193,17 +193,20 @@ class Diagnostics:
     ``stamp_ns()`` when given (the dynamics node, which owns simulation time).
     ``level`` is diagnostic_msgs/DiagnosticStatus OK (0), WARN (1), ERROR (2) or STALE (3);
     counters are integers or floats shown as key/value pairs in insertion order; ``extra``
-    are string pairs (e.g. a run summary).
+    are string pairs (e.g. a run summary). ``hardware_id`` names the vehicle the node
+    serves (:func:`vehicle_id`, e.g. ``navion@/plane2``) for the nodes of one airplane, the
+    package name for the others.
     """
 
     OK, WARN, ERROR, STALE = 0, 1, 2, 3
 
     def __init__(self, node: Node, period_s: float = 1.0,
-                 stamp_ns: Callable[[], int] | None = None) -> None:
+                 stamp_ns: Callable[[], int] | None = None, vehicle: str = '') -> None:
         from diagnostic_msgs.msg import DiagnosticArray
         self._node = node
         self._stamp_ns = stamp_ns          # default: the node clock (sim time under /clock)
         self.name = node.get_fully_qualified_name().lstrip('/')
+        self.hardware_id = vehicle_id(vehicle, node.get_namespace()) if vehicle else HARDWARE_ID
         self.level = self.OK
         self.message = 'starting'
         self.counters: dict[str, int | float] = {}
@@ -231,7 +234,7 @@ class Diagnostics:
         """Publish the status now."""
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         st = DiagnosticStatus(level=bytes([self.level]), name=self.name,
-                              message=self.message, hardware_id=HARDWARE_ID)
+                              message=self.message, hardware_id=self.hardware_id)
         st.values = ([KeyValue(key=k, value=_fmt(v)) for k, v in self.counters.items()]
                      + [KeyValue(key=k, value=v) for k, v in self.extra.items()])
         msg = DiagnosticArray(status=[st])
@@ -241,6 +244,13 @@ class Diagnostics:
         else:
             msg.header.stamp = self._node.get_clock().now().to_msg()
         self._pub.publish(msg)
+
+
+def vehicle_id(airplane: str, namespace: str) -> str:
+    """The ``/diagnostics`` hardware_id of an airplane's nodes: its name and the graph
+    namespace it flies in (``navion@/plane2``, ``navion@/`` in the root), so the statuses of
+    several airplanes in one graph tell which one they are about."""
+    return f'{airplane}@{T.namespace_path(namespace)}'
 
 
 def publish_responder_status(diag: Diagnostics, responder: Any) -> None:

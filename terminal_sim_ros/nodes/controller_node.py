@@ -109,9 +109,12 @@ class ControllerNode(ManagedNode, Node):
         self._warm_up(sim)
         self._reset()
 
-        self._pub_cmd = self.create_publisher(JointState, T.COMMAND, qos_profile(T.SENSOR_QOS),
+        # relative names: the topics of the airplane in this node's namespace
+        self._pub_cmd = self.create_publisher(JointState, T.relative(T.COMMAND),
+                                              qos_profile(T.SENSOR_QOS),
                                               event_callbacks=quiet_pub())
-        self._pub_mode = self.create_publisher(String, T.MODE, qos_profile(T.LATCHED_QOS),
+        self._pub_mode = self.create_publisher(String, T.relative(T.MODE),
+                                               qos_profile(T.LATCHED_QOS),
                                                event_callbacks=quiet_pub())
         wrenches = {T.wrench_topic(leg): leg for leg in self.legs}
         self.responder: D.Responder[Any, Answer] = D.Responder(
@@ -128,7 +131,7 @@ class ControllerNode(ManagedNode, Node):
             self._subscribe(WrenchStamped, topic, D.decode_wrench, qos)
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self._poll_timer = self.create_timer(POLL_PERIOD_S, self._poll, clock=wall)
-        self.diagnostics = Diagnostics(self, 0.0)
+        self.diagnostics = Diagnostics(self, 0.0, vehicle=scn.aircraft.name)
         self.diagnostics.extra['scenario'] = scn.name
         self.diagnostics.extra['controller'] = type(self.controller).__name__
         self.diagnostics.extra['mode'] = 'none'
@@ -153,7 +156,8 @@ class ControllerNode(ManagedNode, Node):
     def _subscribe(self, msg_type: Any, topic: str, decode: Any, qos: Any) -> None:
         def callback(msg: Any) -> None:
             self.responder.receive(topic, D.header_stamp_ns(msg.header), lambda: decode(msg))
-        self.create_subscription(msg_type, topic, callback, qos, event_callbacks=quiet_sub())
+        self.create_subscription(msg_type, T.relative(topic), callback, qos,
+                                 event_callbacks=quiet_sub())
 
     # --- the protocol hooks -------------------------------------------------------------
     def _poll(self) -> None:

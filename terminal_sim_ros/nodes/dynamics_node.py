@@ -8,6 +8,12 @@ with the simulation time and serialized by :class:`terminal_sim_ros.bag.messages
 (so live messages are the bytes an offline bag holds); then it advances the integration
 steps of the period holding the command and the wind.
 
+Topic names are relative (:mod:`terminal_sim_ros.interface.topics`): in a namespace
+(``-r __ns:=/plane2``) the node flies the airplane of that namespace. ``/clock`` is global,
+one per graph: with several airplanes, all but one dynamics node run with
+``publish_clock: false`` (each still steps on its own, in lockstep or paced, and stamps its
+messages with its own simulation time).
+
 The node is an adapter between messages and a :class:`terminal_sim_ros.session.Session`,
 which owns the closed loop (:mod:`terminal_sim_ros.session.loop`): at the period start t_k
 the wind is evaluated at the state x(t_k) (by the wind node from the published odometry and
@@ -107,6 +113,8 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec('autostart', True, 'start when discovery is done; false: start paused '
               '(call ~/pause with false)'),
     ParamSpec('summary_file', '', 'write the run summary JSON here at the end (\'\': none)'),
+    ParamSpec('publish_clock', True, 'publish /clock (the graph\'s simulation time); false '
+              'for every airplane but one when several share a graph (one /clock per graph)'),
     ParamSpec('exit_ack_timeout_s', 2.0, 'at the end (or on an error): wall seconds to wait '
               'for the last status and states to be acknowledged by their subscribers',
               min_value=0.0, max_value=60.0),
@@ -141,6 +149,7 @@ class DynamicsConfig:
     diagnostics_period_s: float
     autostart: bool
     summary_file: str
+    publish_clock: bool
     exit_ack_timeout_s: float
 
     @staticmethod
@@ -211,12 +220,16 @@ class DynamicsNode(Node, ManagedNode):
             raise NodeConfigError('parameter use_sim_time: the dynamics node publishes '
                                   '/clock itself and must run on wall time (set it false)')
         self.cfg = cfg
-        # statuses are stamped in simulation time, like every other message of the graph
-        self.diag = Diagnostics(self, period_s=0.0, stamp_ns=lambda: (
-            self._now_ns() if getattr(self, 'loop', None) is not None else 0))
-        self.diag.set(Diagnostics.OK, 'loading scenario')
         try:
             scn = load_scenario(cfg.scenario)
+        except (TerminalSimError, OSError, ValueError) as err:
+            raise NodeConfigError(f'parameter scenario: {err}') from None
+        # statuses are stamped in simulation time, like every other message of the graph
+        self.diag = Diagnostics(self, period_s=0.0, stamp_ns=lambda: (
+            self._now_ns() if getattr(self, 'loop', None) is not None else 0),
+            vehicle=scn.aircraft.name)
+        self.diag.set(Diagnostics.OK, 'loading scenario')
+        try:
             self.loop = Session(scn, duration_s=cfg.duration_s if cfg.duration_s > 0 else None,
                                 wind_in_process=not cfg.use_wind_topic)
         except (TerminalSimError, OSError, ValueError) as err:
@@ -227,10 +240,11 @@ class DynamicsNode(Node, ManagedNode):
         loop.warm_up()                       # before discovery and before the clock starts
         sim = loop.sim
         specs = tuple(s for s in T.contract(sim.leg_names, sim.point_names)
-                      if s.publisher == 'dynamics')
+                      if s.publisher == 'dynamics' and (cfg.publish_clock or s.name != T.CLOCK))
         self.specs = specs
         self.encoder = MessageEncoder(specs, sim.leg_names, sim.point_names)
-        self.pubs = {s.name: self.create_publisher(_message_type(s.msgtype), s.name,
+        # keyed by the contract (root) name; created relative: under the node's namespace
+        self.pubs = {s.name: self.create_publisher(_message_type(s.msgtype), s.relative_name,
                                                    qos_profile(s.qos),
                                                    event_callbacks=quiet_pub())
                      for s in specs}
@@ -239,18 +253,19 @@ class DynamicsNode(Node, ManagedNode):
         # the mode before the command: a controller publishes a period's mode change first,
         # and the executor takes ready subscriptions in the order they were created, so a
         # mode that arrives with its command is recorded at that command's period
-        self.create_subscription(String, T.MODE, self._on_mode, qos_profile(T.LATCHED_QOS),
-                                 event_callbacks=quiet_sub())
+        self.create_subscription(String, T.relative(T.MODE), self._on_mode,
+                                 qos_profile(T.LATCHED_QOS), event_callbacks=quiet_sub())
         self.sub_command = self.create_subscription(
-            JointState, T.COMMAND, self._on_command, qos_profile(T.SENSOR_QOS))
+            JointState, T.relative(T.COMMAND), self._on_command, qos_profile(T.SENSOR_QOS))
         self.sub_wind = self.sub_rate = None
         if cfg.use_wind_topic:
             from geometry_msgs.msg import Vector3Stamped
             self.sub_wind = self.create_subscription(
-                Vector3Stamped, T.WIND, self._on_wind, qos_profile(T.SENSOR_QOS),
+                Vector3Stamped, T.relative(T.WIND), self._on_wind, qos_profile(T.SENSOR_QOS),
                 event_callbacks=quiet_sub())
             self.sub_rate = self.create_subscription(
-                Vector3Stamped, T.WIND_RATE, self._on_wind_rate, qos_profile(T.SENSOR_QOS),
+                Vector3Stamped, T.relative(T.WIND_RATE), self._on_wind_rate,
+                qos_profile(T.SENSOR_QOS),
                 event_callbacks=quiet_sub())
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)

@@ -33,7 +33,10 @@ Beyond rosbag2:
   for that airplane, with the known types and contract QoS, before any publisher exists; the
   dynamics node, which waits for matched subscribers, then loses nothing. Each topic's
   channel is created when its first publisher is seen or its first message arrives, with
-  the publishers' QoS and hash.
+  the publishers' QoS and hash. The contract is that of the airplane in the recorder's own
+  namespace, or of each namespace in ``contract_namespaces`` (one bag of several airplanes
+  flying the same airplane type: ``[plane1, plane2]`` records ``/plane1/aircraft/odom``,
+  ``/plane2/aircraft/odom``, ... and the one global ``/clock``).
 - ``stamp_source`` chooses the log time. ``header`` (default): the message's header stamp
   (for rosgraph_msgs/Clock its ``clock``), else the node clock. This makes a live bag match
   the offline bag of the same run, whose log (and publish) times are the header stamps in
@@ -64,7 +67,7 @@ import struct
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -81,6 +84,7 @@ from terminal_sim_ros.nodes.common import (
     NodeConfigError,
     ParamSpec,
     declare_parameters,
+    declare_string_list,
     declare_topic_list,
     qos_keep_last,
     quiet_sub,
@@ -142,6 +146,7 @@ class RecorderConfig:
     discovery_period_s: float
     diagnostics_period_s: float
     missing_warning_s: float
+    contract_namespaces: tuple[str, ...] = ()
 
 
 @dataclass(slots=True)
@@ -313,6 +318,9 @@ class RecorderNode(Node, ManagedNode):
     # --- configuration ------------------------------------------------------------------------
     def _read_parameters(self) -> RecorderConfig:
         v = declare_parameters(self, PARAMS)
+        namespaces = declare_string_list(
+            self, 'contract_namespaces', (), 'namespaces whose airplanes\' contract topics are '
+            'subscribed up front (empty: the recorder\'s own namespace)')
         resolved = {name: declare_topic_list(self, name, default, desc)
                     for name, default, desc in LIST_PARAMS}
         if not v['output']:
@@ -325,7 +333,7 @@ class RecorderNode(Node, ManagedNode):
                               v['contract_scenario'], v['stamp_source'], v['qos_depth'],
                               v['chunk_size'], v['compress'], v['max_messages'],
                               v['duration_s'], v['discovery_period_s'],
-                              v['diagnostics_period_s'], v['missing_warning_s'])
+                              v['diagnostics_period_s'], v['missing_warning_s'], namespaces)
 
     def _contract_topics(self) -> tuple[T.TopicSpec, ...]:
         name = self.cfg.contract_scenario
@@ -341,7 +349,15 @@ class RecorderNode(Node, ManagedNode):
         specs = T.contract(tuple(leg.name for leg in scn.aircraft.legs),
                            tuple(pt.name for pt in scn.aircraft.points), command=True,
                            mode=scn.controls_mode != 'fixed')
-        return tuple(s for s in specs if self._wanted(s.name))
+        out: dict[str, T.TopicSpec] = {}
+        for ns in self.cfg.contract_namespaces or (self.get_namespace(),):
+            try:
+                names = [T.in_namespace(s.name, ns) for s in specs]
+            except ValueError as err:
+                raise NodeConfigError(f'parameter contract_namespaces: {err}') from None
+            out.update({n: replace(s, name=n) for n, s in zip(names, specs, strict=True)
+                        if self._wanted(n)})
+        return tuple(out.values())
 
     def _wanted(self, name: str) -> bool:
         if self.cfg.topics:

@@ -20,6 +20,10 @@ What it follows from rosbag2's player (``rosbag2_transport/player.cpp``):
 - ``start_paused``, and ``~/pause`` / ``~/resume`` services (std_srvs/Trigger; rosbag2
   has rosbag2_interfaces Pause/Resume); time spent paused is not played.
 - ``loop`` plays the bag again from its start, without end.
+- Topics are published by their recorded names made relative, so a node started in a
+  namespace (``-r __ns:=/plane2``) plays a bag under it (``/aircraft/odom`` goes out as
+  ``/plane2/aircraft/odom``); ``/clock`` and ``/diagnostics`` stay global. In the root
+  namespace every topic keeps its recorded name.
 
 ``/clock`` (``publish_clock``): when the played topics include a recorded ``/clock``, that
 one is republished, and nothing is synthesized, even with ``publish_clock``: the recorded
@@ -242,7 +246,9 @@ class ReplayNode(Node, ManagedNode):
                 self.get_logger().warning(f'not playing {name}: {err}')
                 continue
             reliable, latched = recorded_policies(ch.offered_qos_profiles)
-            pub = self.create_publisher(cls, name, self._qos(reliable, latched))
+            # relative: a bag played in a namespace lands under it (an airplane recorded in
+            # the root plays as /plane2/... with -r __ns:=/plane2); /clock stays global
+            pub = self.create_publisher(cls, T.relative(name), self._qos(reliable, latched))
             played[name] = PlayedTopic(ch, pub, reliable, latched)
         if not played:
             raise NodeConfigError(f'parameter bag: {self.cfg.bag}: no topic to play')

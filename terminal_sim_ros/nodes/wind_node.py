@@ -109,22 +109,24 @@ class WindNode(ManagedNode, Node):
         wind_step(self._wparams, self._init_state(), 0.0, np.zeros(3), 10.0, 30.0, 0.0,
                   np.zeros(OUT_SIZE))
 
-        self._pub_wind = self.create_publisher(Vector3Stamped, T.WIND, qos_profile(T.SENSOR_QOS),
+        # relative names: the topics of the airplane in this node's namespace
+        self._pub_wind = self.create_publisher(Vector3Stamped, T.relative(T.WIND),
+                                               qos_profile(T.SENSOR_QOS),
                                                event_callbacks=quiet_pub())
-        self._pub_rate = self.create_publisher(Vector3Stamped, T.WIND_RATE,
+        self._pub_rate = self.create_publisher(Vector3Stamped, T.relative(T.WIND_RATE),
                                                qos_profile(T.SENSOR_QOS),
                                                event_callbacks=quiet_pub())
         self.responder: D.Responder[np.ndarray, tuple[Vector3Stamped, Vector3Stamped]] = \
             D.Responder((T.ODOM, T.AIRSPEED), self._compute, self._publish, self._reset,
                         self._subscribers_ready, self.params['discovery_timeout_s'])
         qos = qos_profile(T.SENSOR_QOS)
-        self.create_subscription(Odometry, T.ODOM, self._on_odom, qos,
+        self.create_subscription(Odometry, T.relative(T.ODOM), self._on_odom, qos,
                                  event_callbacks=quiet_sub())
-        self.create_subscription(Vector3Stamped, T.AIRSPEED, self._on_airspeed, qos,
+        self.create_subscription(Vector3Stamped, T.relative(T.AIRSPEED), self._on_airspeed, qos,
                                  event_callbacks=quiet_sub())
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self._poll_timer = self.create_timer(POLL_PERIOD_S, self._poll, clock=wall)
-        self.diagnostics = Diagnostics(self, 0.0)
+        self.diagnostics = Diagnostics(self, 0.0, vehicle=scn.aircraft.name)
         self.diagnostics.extra['scenario'] = scn.name
         self.diagnostics.set(Diagnostics.OK, 'waiting for the first state')
         if self.params['diagnostics_period_s'] > 0.0:
