@@ -63,6 +63,11 @@ class Qos:
 
 SENSOR_QOS = Qos()                                     # reliable, keep_last 100, volatile
 LATCHED_QOS = Qos(durability=Durability.TRANSIENT_LOCAL)   # late joiners get the modes
+COMMAND_SUBSCRIPTION_QOS = Qos(reliability=Reliability.BEST_EFFORT)
+"""What the dynamics node subscribes to ``/controls/command`` with: a best-effort request
+matches reliable and best-effort publishers alike (DDS request/offer rule), so any autopilot
+can fly; a command lost on a best-effort link is a missing answer (a lockstep timeout, a
+held command in paced time)."""
 
 
 @dataclass(frozen=True, slots=True)

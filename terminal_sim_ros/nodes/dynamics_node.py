@@ -255,8 +255,10 @@ class DynamicsNode(Node, ManagedNode):
         # mode that arrives with its command is recorded at that command's period
         self.create_subscription(String, T.relative(T.MODE), self._on_mode,
                                  qos_profile(T.LATCHED_QOS), event_callbacks=quiet_sub())
+        # best effort: matches reliable and best-effort command publishers alike
         self.sub_command = self.create_subscription(
-            JointState, T.relative(T.COMMAND), self._on_command, qos_profile(T.SENSOR_QOS))
+            JointState, T.relative(T.COMMAND), self._on_command,
+            qos_profile(T.COMMAND_SUBSCRIPTION_QOS))
         self.sub_wind = self.sub_rate = None
         if cfg.use_wind_topic:
             from geometry_msgs.msg import Vector3Stamped
