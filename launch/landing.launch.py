@@ -8,7 +8,13 @@ Launch arguments (``name:=value``):
 - ``autoland`` (default ``true``): start the autoland node; ``false`` when your own
   autopilot publishes ``/controls/command``;
 - ``lockstep`` (default ``false``): advance one control period per answered command;
-- ``rate`` (default ``1.0``): real-time factor in paced mode.
+- ``rate`` (default ``1.0``): real-time factor in paced mode;
+- ``namespace`` (default empty, the root): run every node in this ROS namespace, so the
+  airplane's topics are ``/<namespace>/aircraft/odom``, ... (``/clock`` and
+  ``/diagnostics`` stay global) and the recorder records them: a second launch with another
+  namespace flies a second airplane in the same graph;
+- ``publish_clock`` (default ``true``): the dynamics node publishes ``/clock``; ``false``
+  for every airplane's launch but one in a shared graph (ROS has one ``/clock``).
 
 The same nodes, parameters files (``share/terminal_sim_ros/config/ros``) and start order as
 ``terminal-sim launch`` (see :mod:`terminal_sim_ros.launcher`); when the dynamics node ends
@@ -37,6 +43,11 @@ def _params(name):
     return [path] if os.path.isfile(path) else []
 
 
+def _node(namespace, executable, parameters):
+    return Node(package=PACKAGE, executable=executable, namespace=namespace, output='screen',
+                parameters=parameters)
+
+
 def _graph(context):
     scenario = LaunchConfiguration('scenario').perform(context)
     record = _truthy(LaunchConfiguration('record').perform(context))
@@ -44,28 +55,22 @@ def _graph(context):
     lockstep = _truthy(LaunchConfiguration('lockstep').perform(context))
     rate = float(LaunchConfiguration('rate').perform(context))
     bag = LaunchConfiguration('bag').perform(context) or f'terminal_sim_{scenario}'
+    namespace = LaunchConfiguration('namespace').perform(context).strip('/')
+    publish_clock = _truthy(LaunchConfiguration('publish_clock').perform(context))
     consumers = 1 + int(autoland) + int(record)          # wind, autoland, recorder
     actions = []
     if record:
-        actions.append(Node(package=PACKAGE, executable='recorder_node', output='screen',
-                            parameters=_params('recorder') + [{
-                                'output': bag, 'contract_scenario': scenario,
-                                'use_sim_time': True}]))
-    actions.append(Node(package=PACKAGE, executable='wind_node', output='screen',
-                        parameters=_params('wind') + [{
-                            'scenario': scenario, 'use_sim_time': True,
-                            'min_subscribers': 1 + int(record)}]))
+        actions.append(_node(namespace, 'recorder_node', _params('recorder') + [{
+            'output': bag, 'contract_scenario': scenario, 'use_sim_time': True}]))
+    actions.append(_node(namespace, 'wind_node', _params('wind') + [{
+        'scenario': scenario, 'use_sim_time': True, 'min_subscribers': 1 + int(record)}]))
     if autoland:
-        actions.append(Node(package=PACKAGE, executable='autoland_node', output='screen',
-                            parameters=_params('autoland') + [{
-                                'scenario': scenario, 'use_sim_time': True,
-                                'min_subscribers': 1 + int(record)}]))
-    dynamics = Node(package=PACKAGE, executable='dynamics_node', output='screen',
-                    parameters=_params('dynamics') + [{
-                        'scenario': scenario, 'mode': 'lockstep' if lockstep else 'paced',
-                        'real_time_factor': rate, 'use_wind_topic': True,
-                        'min_subscribers': int(record),
-                        'min_odom_subscribers': consumers}])
+        actions.append(_node(namespace, 'autoland_node', _params('autoland') + [{
+            'scenario': scenario, 'use_sim_time': True, 'min_subscribers': 1 + int(record)}]))
+    dynamics = _node(namespace, 'dynamics_node', _params('dynamics') + [{
+        'scenario': scenario, 'mode': 'lockstep' if lockstep else 'paced',
+        'real_time_factor': rate, 'use_wind_topic': True, 'min_subscribers': int(record),
+        'min_odom_subscribers': consumers, 'publish_clock': publish_clock}])
     actions.append(dynamics)
     actions.append(RegisterEventHandler(OnProcessExit(
         target_action=dynamics, on_exit=[EmitEvent(event=Shutdown(reason='scenario ended'))])))
@@ -86,5 +91,9 @@ def generate_launch_description():
                               description='advance one control period per answered command'),
         DeclareLaunchArgument('rate', default_value='1.0',
                               description='paced mode real-time factor'),
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='ROS namespace of every node (empty: the root)'),
+        DeclareLaunchArgument('publish_clock', default_value='true',
+                              description='the dynamics node publishes /clock (one per graph)'),
         OpaqueFunction(function=_graph),
     ])

@@ -8,6 +8,12 @@ process running our console-script module with the package's parameter file
 all of them; when the dynamics node ends the scenario, stop the others (the recorder last,
 so it records the tail) and print the run's summary, read back from the bag when recording.
 
+With ``--namespace NAME`` every node runs in ``/NAME`` (``-r __ns:=/NAME``): the airplane's
+topics are ``/NAME/aircraft/odom``, ... and the recorder, started there too, records them
+(with the global ``/clock`` and ``/diagnostics``); a second launch in another namespace
+with ``--no-clock`` (``publish_clock`` false: one ``/clock`` per graph, see docs/ros.md)
+flies a second airplane beside it.
+
 Start order matters for a complete bag: the recorder subscribes to every topic of the
 contract up front, and the dynamics node publishes nothing before each of its topics has a
 matched subscriber (``min_subscribers``) and ``/aircraft/odom`` has one per consumer
@@ -30,6 +36,8 @@ from pathlib import Path
 from typing import IO, Any
 
 from terminal_sim_ros.core.aircraft import config_dirs
+from terminal_sim_ros.interface import topics as T
+from terminal_sim_ros.interface.topics import namespace_path
 from terminal_sim_ros.nodes.common import EXIT_CONFIG, prepare_environment
 
 NODE_MODULE = 'terminal_sim_ros.nodes.{}'
@@ -53,6 +61,8 @@ class LaunchOptions:
     controller: str = ''               # MODULE:CLASS or FILE.py:CLASS: controller_node flies
     verbose: bool = False
     log_dir: Path | None = None
+    namespace: str = ''                # '' or '/': the root; else every node in /NAME
+    publish_clock: bool = True         # the dynamics node publishes /clock (one per graph)
 
 
 @dataclass
@@ -75,11 +85,15 @@ def params_file(node: str) -> Path | None:
     return None
 
 
-def node_command(node: str, params: dict[str, Any]) -> list[str]:
-    """The command line of one node: our interpreter, the node module, its params file and
-    the overrides (``--ros-args --params-file F -p k:=v ...``).
+def node_command(node: str, params: dict[str, Any], namespace: str = '') -> list[str]:
+    """The command line of one node: our interpreter, the node module, the namespace remap,
+    its params file and the overrides (``--ros-args -r __ns:=/NS --params-file F -p k:=v
+    ...``; a list value as a YAML list, ``[a, b]``).
     """
     cmd = [sys.executable, '-m', NODE_MODULE.format(node), '--ros-args']
+    ns = namespace_path(namespace)
+    if ns != '/':
+        cmd += ['-r', f'__ns:={ns}']
     pf = params_file(node)
     if pf is not None:
         cmd += ['--params-file', str(pf)]
@@ -88,10 +102,22 @@ def node_command(node: str, params: dict[str, Any]) -> list[str]:
             val = 'true' if v else 'false'
         elif isinstance(v, float):
             val = repr(v)
+        elif isinstance(v, list | tuple):
+            val = '[' + ', '.join(str(e) for e in v) + ']'
         else:
             val = str(v)
         cmd += ['-p', f'{k}:={val}']
     return cmd
+
+
+def airplane_topics(scenario: str) -> list[str]:
+    """The contract topics of the scenario's airplane by relative name (``/clock`` global)."""
+    from terminal_sim_ros.scenario import load_scenario
+    scn = load_scenario(scenario)
+    return [s.relative_name for s in T.contract(
+        tuple(leg.name for leg in scn.aircraft.legs),
+        tuple(pt.name for pt in scn.aircraft.points), command=True,
+        mode=scn.controls_mode != 'fixed')]
 
 
 def graph_params(opts: LaunchOptions, summary_file: Path) -> list[tuple[str, dict[str, Any]]]:
@@ -102,10 +128,14 @@ def graph_params(opts: LaunchOptions, summary_file: Path) -> list[tuple[str, dic
     if recording:
         # the contract's topics are subscribed up front; discovery only finds the others
         # (/diagnostics, ...), so it can be slower than rosbag2's 0.1 s and cost less CPU
-        nodes.append(('recorder_node', {'output': str(opts.record),
-                                        'contract_scenario': opts.scenario,
-                                        'discovery_period_s': 0.5,
-                                        'use_sim_time': True}))
+        recorder: dict[str, Any] = {'output': str(opts.record),
+                                    'contract_scenario': opts.scenario,
+                                    'discovery_period_s': 0.5, 'use_sim_time': True}
+        if namespace_path(opts.namespace) != '/':
+            # its own airplane only (names resolved under its namespace), not what it would
+            # discover of other airplanes in the graph
+            recorder['topics'] = [*airplane_topics(opts.scenario), T.DIAGNOSTICS]
+        nodes.append(('recorder_node', recorder))
     if opts.wind:
         nodes.append(('wind_node', {'scenario': opts.scenario, 'use_sim_time': True,
                                     'min_subscribers': 1 + int(recording),
@@ -124,7 +154,7 @@ def graph_params(opts: LaunchOptions, summary_file: Path) -> list[tuple[str, dic
         'min_subscribers': int(recording), 'min_odom_subscribers': consumers + int(recording),
         'discovery_timeout_s': opts.discovery_timeout_s,
         'lockstep_timeout_s': opts.lockstep_timeout_s, 'duration_s': float(opts.duration_s),
-        'summary_file': str(summary_file)}))
+        'publish_clock': opts.publish_clock, 'summary_file': str(summary_file)}))
     return nodes
 
 
@@ -149,15 +179,16 @@ def _die_with_parent() -> None:
 
 
 def start_node(name: str, params: dict[str, Any], log_dir: Path, echo: bool,
-               env: Mapping[str, str]) -> NodeRun:
-    """Start one node process with its output going to ``log_dir/<name>.log``.
+               env: Mapping[str, str], namespace: str = '') -> NodeRun:
+    """Start one node process (in ``namespace``) with its output going to
+    ``log_dir/<name>.log``.
 
     Each node runs in its own session (a Ctrl-C at the terminal reaches only the launcher,
     which stops the nodes in order) and gets SIGTERM should the launcher die.
     """
     log_path = log_dir / f'{name}.log'
     log = open(log_path, 'wb')
-    proc = subprocess.Popen(node_command(name, params), stdout=subprocess.PIPE,
+    proc = subprocess.Popen(node_command(name, params, namespace), stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, env=env, start_new_session=True,
                             preexec_fn=_die_with_parent)
     assert proc.stdout is not None
@@ -202,7 +233,7 @@ def launch(opts: LaunchOptions) -> dict[str, Any]:
     t0 = time.monotonic()
     try:
         for name, params in graph_params(opts, summary_file):
-            runs.append(start_node(name, params, log_dir, opts.verbose, env))
+            runs.append(start_node(name, params, log_dir, opts.verbose, env, opts.namespace))
         dyn = runs[-1]
         while dyn.proc.poll() is None and not interrupted['signal']:
             dead = [r for r in runs[:-1] if r.proc.poll() is not None]
@@ -282,6 +313,11 @@ def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
         sys.stderr.write(f'terminal-sim: error: {opts.record} exists; choose a new bag '
                          'directory\n')
         return EXIT_CONFIG
+    try:
+        namespace_path(opts.namespace)
+    except ValueError as err:
+        sys.stderr.write(f'terminal-sim: error: --namespace: {err}\n')
+        return EXIT_CONFIG
     if opts.record is not None:
         problem = record_problem(opts.record)
         if problem is not None:                 # found before any node starts
@@ -294,7 +330,7 @@ def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
     out: dict[str, Any] = {'summary': report['summary'], 'exit_codes': report['exit_codes'],
                            'log_dir': report['log_dir'], 'wall_s': report['wall_s']}
     if opts.record is not None and (opts.record / 'metadata.yaml').is_file():
-        out['bag'] = bag_report(opts.record)
+        out['bag'] = bag_report(opts.record, opts.namespace)
     if as_json:
         print(json.dumps(out, indent=2, default=str))
     else:
@@ -314,13 +350,14 @@ def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
     return 0
 
 
-def bag_report(path: Path) -> dict[str, Any]:
-    """What the recorded bag holds: counts, and the run's summary read back from it."""
+def bag_report(path: Path, namespace: str = '') -> dict[str, Any]:
+    """What the recorded bag holds: counts, and the run's summary read back from it (the
+    airplane of ``namespace``)."""
     from terminal_sim_ros.analysis import analyze, bag_columns
     from terminal_sim_ros.bag.reader import read_bag, topic_counts
     bag = read_bag(path)
     counts = dict(topic_counts(bag))
-    cols, legs, points = bag_columns(bag)
+    cols, legs, points = bag_columns(bag, namespace)
     a = analyze(cols, legs, points)
     return {'path': str(path), 'messages': int(sum(counts.values())), 'topics': counts,
             'analysis': a}
@@ -328,7 +365,8 @@ def bag_report(path: Path) -> dict[str, Any]:
 
 def format_report(out: dict[str, Any], opts: LaunchOptions) -> str:
     """Human-readable launch result."""
-    lines = [f'graph run of {opts.scenario} '
+    where = namespace_path(opts.namespace)
+    lines = [f'graph run of {opts.scenario}{"" if where == "/" else " in " + where} '
              f'({"lockstep" if opts.lockstep else f"paced x{opts.rate:g}"}): '
              f'{out["wall_s"]:.1f} s wall']
     s = out.get('summary')
@@ -385,6 +423,12 @@ def add_launch_subcommand(sub: Any, positive: Any) -> None:
                    help='how long the nodes wait for each other (default 30)')
     p.add_argument('--lockstep-timeout-s', type=positive, default=10.0,
                    help='lockstep: how long to wait for an answering command (default 10)')
+    p.add_argument('--namespace', default='', metavar='NAME',
+                   help='run every node in the ROS namespace /NAME (its topics /NAME/...; the '
+                   'recorder records them), e.g. to fly a second airplane in one graph')
+    p.add_argument('--no-clock', action='store_true',
+                   help='the dynamics node does not publish /clock (a second airplane in a '
+                   'graph whose /clock another launch publishes)')
     p.add_argument('--log-dir', default=None, metavar='DIR', help='node logs (default: a '
                    'new temporary directory)')
     p.add_argument('--verbose', action='store_true', help="echo the nodes' output")
@@ -402,6 +446,7 @@ def _cmd_launch(args: Any) -> int:
         duration_s=args.duration_s or 0.0, discovery_timeout_s=args.discovery_timeout_s,
         lockstep_timeout_s=args.lockstep_timeout_s, external_autopilots=ext,
         verbose=args.verbose, log_dir=Path(args.log_dir) if args.log_dir else None,
+        namespace=args.namespace, publish_clock=not args.no_clock,
         controller=_absolute_controller(args.controller))
     return run_cli(opts, as_json=args.json)
 
