@@ -172,7 +172,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 def _cmd_analyze(args: argparse.Namespace) -> int:
     from terminal_sim_ros.analysis import analyze, bag_columns, format_analysis, write_plots
     from terminal_sim_ros.bag.reader import read_bag
-    cols, legs, points = bag_columns(read_bag(args.bag))
+    cols, legs, points = bag_columns(read_bag(args.bag), args.namespace)
     result = analyze(cols, legs, points)
     if args.plots is not None:
         write_plots(cols, legs, points, args.plots)
@@ -290,6 +290,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('bag', help='bag directory or .mcap file')
     p.add_argument('--json', action='store_true', help='print the metrics as JSON')
     p.add_argument('--plots', default=None, metavar='DIR', help='write PNG plots into DIR')
+    p.add_argument('--namespace', default='', metavar='NAME',
+                   help='the airplane recorded in ROS namespace /NAME (a bag of several)')
     p.set_defaults(func=_cmd_analyze)
     p = sub.add_parser('sweep', help='parametric sweep of landings on Dask',
                        description='Run a sweep (config/sweeps) case by case on a local Dask '

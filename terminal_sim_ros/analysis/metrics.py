@@ -289,14 +289,45 @@ def offline_columns(h: History, every: int = 1) -> dict[str, Arr]:
     return cols
 
 
-def bag_columns(bag: BagData) -> tuple[dict[str, npt.NDArray[Any]], tuple[str, ...],
-                                       tuple[str, ...]]:
+def bag_columns(bag: BagData, namespace: str = ''
+                ) -> tuple[dict[str, npt.NDArray[Any]], tuple[str, ...], tuple[str, ...]]:
     """The bag's columns (:func:`terminal_sim_ros.bag.reader.history_columns`) with the leg
-    and point names found in it.
+    and point names found in it: those of the airplane in ``namespace`` (``''``: the root).
+
+    Raises:
+        BagError: no airplane in that namespace (the message names those in the bag).
     """
     from terminal_sim_ros.bag.reader import history_columns as read_columns
+    bag = airplane_in(bag, namespace)
     legs, points = legs_in(bag.topics), points_in(bag.topics)
     return read_columns(bag, legs, points), legs, points
+
+
+def airplane_in(bag: BagData, namespace: str) -> BagData:
+    """The topics of the airplane flying in ``namespace`` (root names, the global topics
+    kept), for bags of several airplanes (``/plane1/aircraft/odom``, ...).
+
+    Raises:
+        BagError: an invalid namespace, or no odometry in it (naming the bag's airplanes).
+    """
+    import dataclasses
+
+    from terminal_sim_ros.bag.errors import BagError
+    from terminal_sim_ros.interface import topics as T
+    try:
+        ns = T.namespace_path(namespace)
+    except ValueError as err:
+        raise BagError(f'namespace: {err}') from None
+    topics = {}
+    for name, data in bag.topics.items():
+        root = T.strip_namespace(name, ns)
+        if root is not None:
+            topics[root] = data
+    if T.ODOM not in topics:
+        have = T.namespaces_in(bag.topics)
+        raise BagError(f'{bag.path}: no airplane in namespace {ns} (no {T.ODOM} there); '
+                       + (f'airplanes in: {", ".join(have)}' if have else 'no odometry at all'))
+    return bag if ns == '/' else dataclasses.replace(bag, topics=topics)
 
 
 def format_analysis(a: Analysis) -> str:
