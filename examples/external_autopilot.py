@@ -52,9 +52,10 @@ class ExternalAutopilot(Node):
         self.throttle_i = p['throttle_trim']
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                          reliability=ReliabilityPolicy.RELIABLE)
-        self.pub = self.create_publisher(JointState, '/controls/command', qos)
-        self.create_subscription(Odometry, '/aircraft/odom', self.on_odom, qos)
-        self.create_subscription(Vector3Stamped, '/aircraft/airspeed', self.on_airspeed, qos)
+        # relative names: the airplane of this node's namespace (-r __ns:=/plane2)
+        self.pub = self.create_publisher(JointState, 'controls/command', qos)
+        self.create_subscription(Odometry, 'aircraft/odom', self.on_odom, qos)
+        self.create_subscription(Vector3Stamped, 'aircraft/airspeed', self.on_airspeed, qos)
         self.odom: dict[int, Odometry] = {}
         self.airspeed: dict[int, float] = {}
         self.last_ns: int | None = None
