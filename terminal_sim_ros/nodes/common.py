@@ -11,6 +11,8 @@ its parameters, reports its health on ``/diagnostics`` and stops.
   parameters; a bad value is a :class:`NodeConfigError` naming the parameter.
 - :class:`Diagnostics`: a node's status (level, message) and counters, published as
   diagnostic_msgs/DiagnosticArray on ``/diagnostics`` (1 Hz by default and on demand).
+- :class:`ClockGuard`: every ``/clock`` sample checked before it reaches the node's clocks
+  (negative, backwards or far-ahead samples are counted and held out, never raised).
 - :func:`run_node`: ``main()`` of every console script: init, one SingleThreadedExecutor,
   SIGINT/SIGTERM handled by us (the node's ``close()`` always runs, e.g. the recorder
   closes its bag), exit code from the node.
@@ -185,6 +187,108 @@ def check_value(spec: ParamSpec, value: Any) -> Any:
     return value
 
 
+# --- /clock guard ---------------------------------------------------------------------------
+CLOCK_MAX_JUMP_S = 60.0      # a /clock sample further ahead than this is held out
+CLOCK_CONFIRM = 5            # ... unless this many consecutive samples agree on the new time
+CLOCK_COUNTERS = ('clock_accepted', 'clock_negative', 'clock_backwards', 'clock_jump_ahead',
+                  'clock_resets', 'clock_rebased')
+
+
+class ClockGuard:
+    """Checks every ``/clock`` sample before it sets the node's ROS clocks.
+
+    rclpy's ``TimeSource`` (``rclpy/time_source.py``) subscribes ``/clock`` for a node with
+    ``use_sim_time`` and converts each message with ``Time.from_msg``, which raises
+    ``ValueError`` on negative seconds: one bad message from any participant ends the spin
+    of every node on simulation time. The guard takes the time source's callback (the one
+    of its existing subscription and of any it makes later, when ``use_sim_time`` is set at
+    run time) and applies these rules, counting each (:data:`CLOCK_COUNTERS`):
+
+    - negative seconds, or nanoseconds of a second or more: held out (``clock_negative``);
+    - earlier than the latest accepted time: held out (``clock_backwards``), except a time
+      of zero, which is the simulation's reset (``~/reset`` of the dynamics node;
+      ``clock_resets``);
+    - more than :data:`CLOCK_MAX_JUMP_S` ahead of it: held out (``clock_jump_ahead``);
+    - a held-out time is accepted after :data:`CLOCK_CONFIRM` consecutive held-out samples
+      that go forward from each other by less than the jump limit (a bag replayed from
+      another start, a restarted simulator; ``clock_rebased``), so one spoofed sample far
+      ahead cannot freeze the clock for good.
+
+    ``own_feed``: the node takes its samples itself (the recorder, from the ``/clock`` it
+    records, in order and without the time source's depth-1 queue) and calls :meth:`offer`;
+    the time source's own messages are then ignored.
+    """
+
+    def __init__(self, node: Node) -> None:
+        ts = getattr(node, '_time_source', None)
+        if ts is None:
+            raise RuntimeError('rclpy Node without a _time_source: cannot guard /clock')
+        self._ts = ts
+        self._apply = ts.clock_callback            # the time source's own (bound) method
+        self.own_feed = False
+        self.counters: dict[str, int] = dict.fromkeys(CLOCK_COUNTERS, 0)
+        self.last_ns: int | None = None
+        self.last_rejected = ''
+        self._held: list[int] = []
+        ts.clock_callback = self._on_time_source   # subscriptions made from now on
+        sub = getattr(ts, '_clock_sub', None)
+        if sub is not None:                        # the one made when the node was built
+            sub.callback = self._on_time_source
+
+    @property
+    def rejected(self) -> int:
+        """Samples held out so far."""
+        c = self.counters
+        return c['clock_negative'] + c['clock_backwards'] + c['clock_jump_ahead']
+
+    def _on_time_source(self, msg: Any) -> None:
+        if not self.own_feed:
+            self.offer(int(msg.clock.sec), int(msg.clock.nanosec), msg)
+
+    def offer(self, sec: int, nanosec: int, msg: Any = None) -> bool:
+        """Check one sample; apply it to the node's clocks when accepted. Returns whether it
+        was accepted."""
+        reason = self.check(sec, nanosec)
+        if reason is not None:
+            self.counters[reason] += 1
+            self.last_rejected = f'{reason}: {sec} s {nanosec} ns'
+            return False
+        if msg is None:
+            from rosgraph_msgs.msg import Clock
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = sec, nanosec
+        self._apply(msg)
+        return True
+
+    def check(self, sec: int, nanosec: int) -> str | None:
+        """The rule a sample breaks (a counter name), or None when it is accepted (then it
+        is the latest time); the accepted kinds are counted here."""
+        if sec < 0 or not 0 <= nanosec < 1_000_000_000:
+            return 'clock_negative'
+        ns = sec * 1_000_000_000 + nanosec
+        last = self.last_ns
+        limit = int(CLOCK_MAX_JUMP_S * 1e9)
+        reason = None
+        if last is not None and ns < last and ns != 0:
+            reason = 'clock_backwards'
+        elif last is not None and ns - last > limit:
+            reason = 'clock_jump_ahead'
+        if reason is not None:
+            held = self._held
+            if held and not 0 <= ns - held[-1] <= limit:
+                held.clear()
+            held.append(ns)
+            if len(held) < CLOCK_CONFIRM:
+                return reason
+            self.counters['clock_rebased'] += 1
+        elif last is not None and ns == 0 and last != 0:
+            self.counters['clock_resets'] += 1
+        self._held.clear()
+        self.counters['clock_accepted'] += 1
+        self.last_ns = ns
+        return None
+
+
 # --- diagnostics --------------------------------------------------------------------------
 class Diagnostics:
     """A node's health and counters on ``/diagnostics``.
@@ -211,6 +315,7 @@ class Diagnostics:
         self.message = 'starting'
         self.counters: dict[str, int | float] = {}
         self.extra: dict[str, str] = {}
+        self._clock_rejected = 0           # ClockGuard rejections already reported
         self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS,
                                           qos_profile(T.SENSOR_QOS),
                                           event_callbacks=quiet_pub())
@@ -233,9 +338,19 @@ class Diagnostics:
     def publish(self) -> None:
         """Publish the status now."""
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-        st = DiagnosticStatus(level=bytes([self.level]), name=self.name,
-                              message=self.message, hardware_id=self.hardware_id)
-        st.values = ([KeyValue(key=k, value=_fmt(v)) for k, v in self.counters.items()]
+        level, message = self.level, self.message
+        counters: dict[str, int | float] = dict(self.counters)
+        guard = getattr(self._node, 'clock_guard', None)
+        if isinstance(guard, ClockGuard):
+            counters.update(guard.counters)
+            if guard.rejected > self._clock_rejected:
+                level = max(level, self.WARN)
+                message += (f'; {guard.rejected - self._clock_rejected} /clock samples '
+                            f'held out (last {guard.last_rejected})')
+            self._clock_rejected = guard.rejected
+        st = DiagnosticStatus(level=bytes([level]), name=self.name,
+                              message=message, hardware_id=self.hardware_id)
+        st.values = ([KeyValue(key=k, value=_fmt(v)) for k, v in counters.items()]
                      + [KeyValue(key=k, value=v) for k, v in self.extra.items()])
         msg = DiagnosticArray(status=[st])
         if self._stamp_ns is not None:
@@ -322,6 +437,7 @@ class ManagedNode:
 
     exit_code: int | None = None
     exit_reason: str = ''
+    clock_guard: ClockGuard | None = None   # set by run_node (or by the node itself)
     drain_on_exit_s: float = 0.0       # > 0: on exit, take what is queued first (recorder)
 
     def progress(self) -> int:
@@ -398,6 +514,8 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
             build_failed = 1
         if build_failed:
             return build_failed
+        if getattr(node, 'clock_guard', None) is None:
+            node.clock_guard = ClockGuard(node)   # before the first spin: no sample unchecked
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         while rclpy.ok() and not stop['signal'] and getattr(node, 'exit_code', None) is None:
@@ -406,6 +524,9 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
         reason = getattr(node, 'exit_reason', '')
         if reason:
             print(f'{node.get_name()}: {reason}', file=sys.stderr if code else sys.stdout)
+        elif stop['signal']:        # said, so whoever started us can tell who stopped us
+            print(f'{node.get_name()}: stopped by {signal.Signals(stop["signal"]).name}',
+                  file=sys.stderr, flush=True)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
