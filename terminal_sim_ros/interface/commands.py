@@ -6,9 +6,14 @@ rules of the graph's contract (bad commands, NaN, unknown names, out of range or
 never reach the physics: they are rejected or clipped, counted and reported):
 
 - ``len(names) != len(positions)``: the whole message is rejected (``length_mismatch``);
+- header stamp zero (unset; a default-constructed header) once simulation time is past
+  zero: rejected (``unstamped``);
 - header stamp older than ``now - stale_s``: rejected (``stale``);
 - header stamp later than ``now`` + 1 ns (it answers a state not yet published):
   rejected (``future``);
+- ``exact`` (lockstep): a stamp other than ``now``, the current period's, is rejected
+  (``wrong_stamp``): it answers another state, so it neither completes the exchange nor
+  changes the held command;
 - an unknown name: that entry is rejected (``unknown_name``), the others are used;
 - a name given more than once: every entry of that name is rejected (``duplicate_name``);
 - NaN or infinity: that entry is rejected (``non_finite``);
@@ -37,7 +42,7 @@ from terminal_sim_ros.core import layout as L
 Arr = npt.NDArray[np.float64]
 
 # the counted reasons, in the order diagnostics show them
-MESSAGE_REASONS = ('length_mismatch', 'stale', 'future')
+MESSAGE_REASONS = ('length_mismatch', 'unstamped', 'stale', 'future', 'wrong_stamp')
 ENTRY_REASONS = ('unknown_name', 'duplicate_name', 'non_finite')
 REASONS = MESSAGE_REASONS + ENTRY_REASONS + ('clipped',)
 
@@ -100,7 +105,7 @@ class FilterResult:
 
 def filter_command(names: Sequence[str], positions: Sequence[float], *, stamp_ns: int,
                    now_ns: int, held: npt.ArrayLike, limits: CommandLimits,
-                   stale_s: float) -> FilterResult:
+                   stale_s: float, exact: bool = False) -> FilterResult:
     """Apply one command message to the held commands (the rules of the module docstring).
 
     Args:
@@ -111,6 +116,7 @@ def filter_command(names: Sequence[str], positions: Sequence[float], *, stamp_ns
         held: the commands in force (``ACTUATOR_NAMES`` order); never modified.
         limits: the accepted range of each command.
         stale_s: a stamp older than ``now - stale_s`` is stale (s of simulation time).
+        exact: only a stamp equal to ``now_ns`` is accepted (lockstep).
 
     Returns:
         The new commands (a copy of ``held`` with the used entries replaced) and counts.
@@ -122,10 +128,14 @@ def filter_command(names: Sequence[str], positions: Sequence[float], *, stamp_ns
     reason = None
     if len(names) != len(positions):
         reason = 'length_mismatch'
+    elif stamp_ns == 0 and now_ns > 0:
+        reason = 'unstamped'
     elif stamp_ns < now_ns - int(round(stale_s * 1e9)):
         reason = 'stale'
     elif stamp_ns > now_ns + 1:
         reason = 'future'
+    elif exact and stamp_ns != now_ns:
+        reason = 'wrong_stamp'
     if reason is not None:
         return _result(cmd, False, (), {reason: 1})
     seen: dict[str, int] = {}

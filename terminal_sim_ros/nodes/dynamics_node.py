@@ -122,6 +122,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
 
 # diagnostics counters of the command filter, in display order
 COMMAND_COUNTERS = ('commands_accepted', 'commands_rejected') + REASONS
+STAMP_REASONS = ('unstamped', 'stale', 'future', 'wrong_stamp')   # rejections for the stamp
 JITTER_WINDOW = 100_000              # ticks kept for the jitter percentiles (33 min at 50 Hz)
 MAX_LAG_S = 0.25                     # paced: a backlog beyond this much wall time is dropped
 MAX_CATCH_UP = 20                    # paced: periods stepped in one timer callback at most
@@ -206,6 +207,19 @@ def _stamp_ns(stamp: Any) -> int:
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
+USE_SIM_TIME_REFUSED = ('parameter use_sim_time: the dynamics node publishes /clock itself '
+                        'and must run on wall time (set it false)')
+
+
+def _refuse_sim_time(params: list[Any]) -> Any:
+    """On-set-parameters callback: ``use_sim_time`` true is refused, as at start."""
+    from rcl_interfaces.msg import SetParametersResult
+    for p in params:
+        if p.name == 'use_sim_time' and p.value:
+            return SetParametersResult(successful=False, reason=USE_SIM_TIME_REFUSED)
+    return SetParametersResult(successful=True)
+
+
 # --- the node -----------------------------------------------------------------------------
 class DynamicsNode(Node, ManagedNode):
     """The rclpy adapter over a :class:`~terminal_sim_ros.session.Session` (see the module
@@ -217,8 +231,10 @@ class DynamicsNode(Node, ManagedNode):
         from std_srvs.srv import SetBool, Trigger
         cfg = DynamicsConfig.from_values(declare_parameters(self, PARAMETERS))
         if self.get_parameter('use_sim_time').value:
-            raise NodeConfigError('parameter use_sim_time: the dynamics node publishes '
-                                  '/clock itself and must run on wall time (set it false)')
+            raise NodeConfigError(USE_SIM_TIME_REFUSED)
+        # the same refusal at run time (`ros2 param set`): rclpy calls the newest callback
+        # first, so the time source never switches this node onto /clock
+        self.add_on_set_parameters_callback(_refuse_sim_time)
         self.cfg = cfg
         try:
             scn = load_scenario(cfg.scenario)
@@ -297,7 +313,7 @@ class DynamicsNode(Node, ManagedNode):
                     'tick_jitter_ms.p50', 'tick_jitter_ms.p99', 'tick_jitter_ms.max',
                     'tick_overruns'):
             self.diag.counters[key] = 0 if key in ('steps', 'tick_overruns') else 0.0
-        for key in COMMAND_COUNTERS + ('wind_accepted', 'wind_rejected'):
+        for key in COMMAND_COUNTERS + ('wind_accepted', 'wind_rejected', 'foreign_publishers'):
             self.diag.counters[key] = 0
 
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -409,26 +425,41 @@ class DynamicsNode(Node, ManagedNode):
     # --- inputs ----------------------------------------------------------------------------
     def _on_command(self, msg: Any) -> None:
         loop = self.loop
-        r = filter_command(list(msg.name), list(msg.position),
-                           stamp_ns=_stamp_ns(msg.header.stamp), now_ns=self._now_ns(),
+        stamp = _stamp_ns(msg.header.stamp)
+        now = self._now_ns()
+        r = filter_command(list(msg.name), list(msg.position), stamp_ns=stamp, now_ns=now,
                            held=loop.command, limits=loop.limits,
-                           stale_s=self.cfg.command_stale_s)
+                           stale_s=self.cfg.command_stale_s, exact=self.cfg.lockstep)
         for reason, n in r.counts.items():
             self.diag.count(reason, n)
         self._clipped_window += r.counts.get('clipped', 0)
         if not r.valid:
             self.diag.count('commands_rejected')
             self._rejected_window += 1
+            self._warn_stamp(r.counts, stamp, now)
             return
         if any(k != 'clipped' for k in r.counts):
             self._rejected_window += 1              # some entries were rejected
         self.diag.count('commands_accepted')
         loop.set_command(r.command)
         self._last_command_sim_s = loop.time_s
-        if _stamp_ns(msg.header.stamp) == self._now_ns():
+        if stamp == now:
             self._answered = True
             if self.cfg.lockstep:
                 self._try_advance()
+
+    def _warn_stamp(self, counts: Mapping[str, int], stamp: int, now: int) -> None:
+        """A WARN (at most one a second) for a command rejected for its stamp, naming the
+        stamp it should have carried: the current period's (sim time, the latest state's)."""
+        reason = next((k for k in STAMP_REASONS if k in counts), None)
+        if reason is None:
+            return
+        rule = ('equal to' if self.cfg.lockstep else
+                f'at most {self.cfg.command_stale_s:g} s older than')
+        self.get_logger().warning(
+            f'{reason} command on {T.COMMAND}: stamp {stamp / 1e9:.9f} s; expected a stamp '
+            f'{rule} the current period\'s, {now / 1e9:.9f} s (sim time, the stamp of the '
+            f'latest {T.ODOM})', throttle_duration_sec=1.0)
 
     def _wind_vector(self, msg: Any) -> Arr | None:
         v = np.array([msg.vector.x, msg.vector.y, msg.vector.z])
@@ -616,6 +647,16 @@ class DynamicsNode(Node, ManagedNode):
             d['tick_jitter_ms.p99'] = _percentile_ms(self._jitter_s, 99)
             d['tick_jitter_ms.max'] = max(self._jitter_s) * 1e3
 
+    def _foreign_publishers(self) -> dict[str, int]:
+        """Publishers other than this node on the topics it owns (a second /clock or
+        odometry source: a spoofer, or a second simulator on the same domain)."""
+        out = {}
+        for name in self.pubs:
+            n = self.count_publishers(name) - 1
+            if n > 0:
+                out[name] = n
+        return out
+
     def _publish_status(self) -> None:
         if self._fatal or self.exit_code is not None:
             return
@@ -628,6 +669,12 @@ class DynamicsNode(Node, ManagedNode):
                 level = Diagnostics.WARN
                 message += (f'; {self._rejected_window} commands rejected, '
                             f'{self._clipped_window} values clipped since the last status')
+            foreign = self._foreign_publishers()
+            self.diag.counters['foreign_publishers'] = sum(foreign.values())
+            if foreign:
+                level = Diagnostics.WARN
+                message += '; other publishers on ' + ', '.join(
+                    f'{name} ({n})' for name, n in foreign.items())
             silent_s = t - self._last_command_sim_s
             if (not self.cfg.lockstep and not self.paused
                     and silent_s > self.cfg.command_timeout_s):

@@ -176,9 +176,9 @@ def test_future_stamp_rejects_the_message(held, limits) -> None:
 
 
 def test_message_rules_come_before_entry_rules(held, limits) -> None:
-    # a stale message with NaN and unknown names counts once, as stale
+    # an unstamped message with NaN and unknown names counts once, as unstamped
     r = run(['bogus', 'throttle'], [1.0, math.nan], held, limits, stamp_ns=0)
-    assert dict(r.counts) == {'stale': 1}
+    assert dict(r.counts) == {'unstamped': 1}
 
 
 def test_mixed_message_counts_every_reason(held, limits) -> None:
@@ -200,3 +200,25 @@ def test_limits_are_validated() -> None:
         CommandLimits((0.0,) * 7, (1.0,) * 7)
     with pytest.raises(ValueError):
         CommandLimits((1.0,) * 8, (0.0,) * 8)
+
+
+def test_zero_stamp_is_unstamped_after_the_start(held, limits) -> None:
+    r = run(['throttle'], [0.9], held, limits, stamp_ns=0)
+    assert not r.valid and dict(r.counts) == {'unstamped': 1}
+    np.testing.assert_array_equal(r.command, held)
+    r = run(['throttle'], [0.9], held, limits, stamp_ns=0, now_ns=0)   # t=0: the right stamp
+    assert r.valid and r.command[L.A_THROTTLE] == 0.9
+
+
+def test_exact_accepts_only_the_current_period(held, limits) -> None:
+    period_ns = 20_000_000
+    for stamp in (NOW_NS - period_ns, NOW_NS + 1):          # fresh enough, but not this one
+        r = filter_command(['throttle'], [0.9], stamp_ns=stamp, now_ns=NOW_NS, held=held,
+                           limits=limits, stale_s=STALE_S, exact=True)
+        assert not r.valid and dict(r.counts) == {'wrong_stamp': 1}, stamp
+        np.testing.assert_array_equal(r.command, held)
+        assert filter_command(['throttle'], [0.9], stamp_ns=stamp, now_ns=NOW_NS, held=held,
+                              limits=limits, stale_s=STALE_S).valid           # paced: held
+    r = filter_command(['throttle'], [0.9], stamp_ns=NOW_NS, now_ns=NOW_NS, held=held,
+                       limits=limits, stale_s=STALE_S, exact=True)
+    assert r.valid and r.command[L.A_THROTTLE] == 0.9
