@@ -17,10 +17,14 @@
     # nothing is lost before discovery; the dynamics node waits for this subscriber.
     # Empty: none.
     contract_scenario: ''
-    # Log time: header (the message's header stamp, /clock its clock; else the node clock:
-    # live bags then match offline bags), clock (node clock, rosbag2's rule) or receive (rmw
-    # receive time). Per-topic log times never go back.
-    stamp_source: header
+    # Log time: clock (the receive time on the node clock, rosbag2's rule; simulation time
+    # under use_sim_time, fed from the recorded /clock), header (the message's header stamp
+    # when within stamp_tolerance_s of the node clock, else the clock: live bags then match
+    # offline bags) or receive (rmw receive time). Per-topic log times never go back.
+    stamp_source: clock
+    # A header stamp further than this (s) from the node clock is counted per topic on
+    # /diagnostics (stamp_far) and never used as a log time.
+    stamp_tolerance_s: 1.0
     # keep_last depth of every subscription (a deep queue rides out short stalls).
     qos_depth: 1000
     # Uncompressed bytes per MCAP chunk: a killed recorder loses at most the open chunk.

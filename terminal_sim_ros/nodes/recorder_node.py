@@ -37,15 +37,20 @@ Beyond rosbag2:
   namespace, or of each namespace in ``contract_namespaces`` (one bag of several airplanes
   flying the same airplane type: ``[plane1, plane2]`` records ``/plane1/aircraft/odom``,
   ``/plane2/aircraft/odom``, ... and the one global ``/clock``).
-- ``stamp_source`` chooses the log time. ``header`` (default): the message's header stamp
-  (for rosgraph_msgs/Clock its ``clock``), else the node clock. This makes a live bag match
-  the offline bag of the same run, whose log (and publish) times are the header stamps in
-  simulation ns (:mod:`terminal_sim_ros.bag.offline`): analysis and replay then line up
-  messages of one tick exactly. The node clock (``clock``, rosbag2's rule: ``now()``, i.e.
-  the latest /clock under ``use_sim_time``) depends on the order in which the executor takes
-  /clock and the other topics: replaying a 50 Hz bag at 5x, 4-12 % of each topic's
-  messages got the time of another tick (up to 3 ticks later). ``receive`` is the rmw
-  receive timestamp (wall clock), rosbag2's rule without sim time.
+- ``stamp_source`` chooses the log time. ``clock`` (default, rosbag2's rule): the receive
+  time on the node clock, i.e. simulation time under ``use_sim_time``. The recorder feeds
+  that clock itself from the ``/clock`` messages it records (taken in order from its deep
+  queue rather than through rclpy's depth-1 time source, and checked by
+  :class:`terminal_sim_ros.nodes.common.ClockGuard`), so a message is logged at the latest
+  /clock the recorder took before it. ``header``: the message's header stamp (for
+  rosgraph_msgs/Clock its ``clock``) when it lies within ``stamp_tolerance_s`` of the
+  node clock, else the node clock: a live bag then matches the offline bag of the same run
+  message for message, and still no publisher can stretch the bag (one command stamped
+  with the wall clock made a simulated bag 57 years long when stamps were trusted).
+  ``receive``: the rmw receive timestamp (wall clock), rosbag2's rule without sim time.
+  Header stamps stay in the messages as they were sent; one further than
+  ``stamp_tolerance_s`` from the node clock is counted per topic (``stamp_far <topic>``
+  on ``/diagnostics``, WARN).
   Whatever the source, log times never go back on one topic: a time earlier than the
   topic's previous one is raised to it (and counted), so per-topic order is log-time order.
 - Stops by itself after ``max_messages`` messages or ``duration_s`` seconds (steady clock).
@@ -79,6 +84,7 @@ from terminal_sim_ros.bag.writer import DEFAULT_CHUNK_SIZE, BagWriter, check_out
 from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.nodes.common import (
     EXIT_OK,
+    ClockGuard,
     Diagnostics,
     ManagedNode,
     NodeConfigError,
@@ -107,9 +113,11 @@ PARAMS = (
               'exist'),
     ParamSpec('contract_scenario', '', 'scenario name or file: subscribe up front to every '
               'contract topic of its airplane (empty: none)'),
-    ParamSpec('stamp_source', 'header', 'log time: header (message stamp, else node clock), '
-              'clock (node clock, rosbag2), receive (rmw receive time)',
-              choices=STAMP_SOURCES),
+    ParamSpec('stamp_source', 'clock', 'log time: clock (receive time on the node clock, '
+              'rosbag2), header (message stamp when within stamp_tolerance_s of the node '
+              'clock, else the clock), receive (rmw receive time)', choices=STAMP_SOURCES),
+    ParamSpec('stamp_tolerance_s', 1.0, 'a header stamp further than this from the node '
+              'clock is counted per topic (and not used as log time)', 0.0, 1e9),
     ParamSpec('qos_depth', 1000, 'keep_last depth of every subscription', 1, 1_000_000),
     ParamSpec('chunk_size', DEFAULT_CHUNK_SIZE, 'uncompressed bytes per MCAP chunk (what a '
               'kill can lose)', 256, 1 << 30),
@@ -138,6 +146,7 @@ class RecorderConfig:
     exclude_topics: tuple[str, ...]
     contract_scenario: str
     stamp_source: str
+    stamp_tolerance_s: float
     qos_depth: int
     chunk_size: int
     compress: bool
@@ -162,6 +171,7 @@ class TopicState:
     registered: bool = False
     publishers: int = -1
     received: int = 0
+    stamp_far: int = 0                 # header stamps further than the tolerance from the clock
     last_log_ns: int = 0
     last_sequence: dict[bytes, int] = field(default_factory=dict)
 
@@ -272,6 +282,8 @@ class RecorderNode(Node, ManagedNode):
     def __init__(self) -> None:
         super().__init__(NODE_NAME)
         self.cfg = self._read_parameters()
+        self._guard = ClockGuard(self)            # fed by our own /clock subscription
+        self.clock_guard = self._guard
         self._steady = self._steady_clock()
         self._topics: dict[str, TopicState] = {}
         self._skipped: dict[str, str] = {}       # topic -> why it is not recorded
@@ -279,6 +291,7 @@ class RecorderNode(Node, ManagedNode):
         self._bytes = 0
         self._dropped = 0
         self._clamped = 0
+        self._far_reported = 0
         self._first_s = 0.0                      # monotonic time of the first, last message
         self._last_s = 0.0
         self._stopping = False
@@ -330,7 +343,8 @@ class RecorderNode(Node, ManagedNode):
         except BagError as err:
             raise NodeConfigError(f'parameter output: {err}') from None
         return RecorderConfig(output, resolved['topics'], resolved['exclude_topics'],
-                              v['contract_scenario'], v['stamp_source'], v['qos_depth'],
+                              v['contract_scenario'], v['stamp_source'],
+                              v['stamp_tolerance_s'], v['qos_depth'],
                               v['chunk_size'], v['compress'], v['max_messages'],
                               v['duration_s'], v['discovery_period_s'],
                               v['diagnostics_period_s'], v['missing_warning_s'], namespaces)
@@ -389,6 +403,8 @@ class RecorderNode(Node, ManagedNode):
         st.subscription = self.create_subscription(
             cls, name, self._callback(st), self._qos(reliable, transient_local), raw=True,
             event_callbacks=quiet_sub())
+        if msgtype == CLOCK_TYPE and name == '/clock':
+            self._guard.own_feed = True         # the recorded /clock sets the node clock
 
     def _qos(self, reliable: bool, transient_local: bool) -> QoSProfile:
         return qos_keep_last(self.cfg.qos_depth, reliable=reliable,
@@ -480,8 +496,12 @@ class RecorderNode(Node, ManagedNode):
     # --- messages -----------------------------------------------------------------------------
     def _callback(self, st: TopicState) -> Callable[[bytes, MessageInfo], None]:
         source = self.cfg.stamp_source
-        use_header = source == 'header' and st.stamped
+        use_header = source == 'header'
         use_receive = source == 'receive'
+        stamped = st.stamped
+        feeds_clock = st.msgtype == CLOCK_TYPE and st.name == '/clock'
+        guard = self._guard
+        tolerance_ns = int(round(self.cfg.stamp_tolerance_s * 1e9))
         clock = self.get_clock()
         unpack_le = struct.Struct('<iI').unpack_from
         unpack_be = struct.Struct('>iI').unpack_from
@@ -507,14 +527,22 @@ class RecorderNode(Node, ManagedNode):
                 if last is not None and seq > last + 1:
                     self._dropped += seq - last - 1
                 st.last_sequence[key] = seq
-            log_ns = -1
-            if use_header and len(data) >= 12:
+            header_ns = None
+            if stamped and len(data) >= 12:
                 sec, nsec = (unpack_le if data[1] & 1 else unpack_be)(data, 4)
-                log_ns = sec * 1_000_000_000 + nsec
+                if feeds_clock and guard.own_feed:
+                    guard.offer(sec, nsec)
+                header_ns = sec * 1_000_000_000 + nsec
+            clock_ns = clock.now().nanoseconds
+            if header_ns is not None and abs(header_ns - clock_ns) > tolerance_ns:
+                st.stamp_far += 1
+                header_ns = None
+            if use_header and header_ns is not None:
+                log_ns = header_ns
             elif use_receive:
                 log_ns = info['received_timestamp']
-            if log_ns < 0:
-                log_ns = clock.now().nanoseconds
+            else:
+                log_ns = clock_ns
             if log_ns < st.last_log_ns:
                 log_ns = st.last_log_ns
                 self._clamped += 1
@@ -558,10 +586,19 @@ class RecorderNode(Node, ManagedNode):
             'topics_recorded': sum(1 for s in self._topics.values() if s.registered),
             'topics_not_seen': len(missing), 'topics_skipped': len(self._skipped),
         }
+        far = sum(s.stamp_far for s in self._topics.values())
+        c['stamp_far'] = far
         c.update({f'received {s.name}': s.received for s in self._topics.values()})
+        c.update({f'stamp_far {s.name}': s.stamp_far for s in self._topics.values()
+                  if s.stamp_far})
         self.diagnostics.counters = c
-        if self._dropped or missing or self._skipped:
+        new_far, self._far_reported = far - self._far_reported, far
+        if self._dropped or missing or self._skipped or new_far:
             why = []
+            if new_far:
+                topics = ', '.join(s.name for s in self._topics.values() if s.stamp_far)
+                why.append(f'{new_far} header stamps more than '
+                           f'{self.cfg.stamp_tolerance_s:g} s from the clock ({topics})')
             if self._dropped:
                 why.append(f'{self._dropped} messages dropped')
             if missing:
@@ -569,6 +606,8 @@ class RecorderNode(Node, ManagedNode):
             if self._skipped:
                 why.append(f'skipped: {", ".join(sorted(self._skipped))}')
             self.diagnostics.set(Diagnostics.WARN, '; '.join(why))
+        else:
+            self.diagnostics.set(Diagnostics.OK, f'recording to {self.cfg.output}')
         self.diagnostics.publish()
 
     drain_on_exit_s = 2.0       # on SIGINT/SIGTERM, first write what DDS already delivered

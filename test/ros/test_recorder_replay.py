@@ -90,7 +90,9 @@ def stamped(msgtype: str) -> bool:
 
 
 def recorder(start: Start, out: Path, **params: object) -> Any:
-    return start('recorder_node', {'output': out, 'use_sim_time': True} | params)
+    # header stamps as log times (within the tolerance of the clock): the offline bag's
+    return start('recorder_node', {'output': out, 'use_sim_time': True,
+                                   'stamp_source': 'header'} | params)
 
 
 def replay(start: Start, bag: Path, **params: object) -> Any:
