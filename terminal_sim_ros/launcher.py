@@ -14,6 +14,12 @@ topics are ``/NAME/aircraft/odom``, ... and the recorder, started there too, rec
 with ``--no-clock`` (``publish_clock`` false: one ``/clock`` per graph, see docs/ros.md)
 flies a second airplane beside it.
 
+A run succeeds only when every node ended at the launcher's request and the dynamics node
+finished the scenario (:func:`node_failures`): a node killed by a signal, one that exited
+nonzero, or one that ended (even with exit 0, e.g. a SIGTERM from someone else) before the
+dynamics node finished makes ``terminal-sim launch`` exit 1, and each such node's reason
+(its last ERROR line, else how it ended) is printed before any bag analysis.
+
 Start order matters for a complete bag: the recorder subscribes to every topic of the
 contract up front, and the dynamics node publishes nothing before each of its topics has a
 matched subscriber (``min_subscribers``) and ``/aircraft/odom`` has one per consumer
@@ -67,12 +73,33 @@ class LaunchOptions:
 
 @dataclass
 class NodeRun:
-    """One started node process and its log."""
+    """One started node process and its log.
+
+    ``requested``: the launcher signalled it to stop while it ran; ``early``: it was seen
+    ended while the dynamics node still ran (for the dynamics node itself: never).
+    """
 
     name: str
     proc: subprocess.Popen[bytes]
     log_path: Path
     threads: list[threading.Thread] = field(default_factory=list)
+    requested: bool = False
+    early: bool = False
+    wall_s: float = 0.0                # when it was seen ended, from the launch (s)
+
+
+@dataclass(frozen=True, slots=True)
+class NodeEnd:
+    """How one node ended: exit code (negative: the signal that killed it), whether the
+    launcher had asked it to stop, whether it ended while the dynamics node still ran, and
+    its log."""
+
+    name: str
+    code: int
+    requested: bool
+    early: bool
+    log_path: Path | None = None
+    wall_s: float = 0.0
 
 
 def params_file(node: str) -> Path | None:
@@ -200,6 +227,7 @@ def start_node(name: str, params: dict[str, Any], log_dir: Path, echo: bool,
 def stop_node(run: NodeRun, sig: int = signal.SIGINT, grace_s: float = STOP_GRACE_S) -> int:
     """Signal a node and wait; SIGKILL after ``grace_s``. Returns its exit code."""
     if run.proc.poll() is None:
+        run.requested = True
         try:
             run.proc.send_signal(sig)
             run.proc.wait(timeout=grace_s)
@@ -238,6 +266,9 @@ def launch(opts: LaunchOptions) -> dict[str, Any]:
         while dyn.proc.poll() is None and not interrupted['signal']:
             dead = [r for r in runs[:-1] if r.proc.poll() is not None]
             if dead:
+                for r in dead:
+                    r.early = True
+                    r.wall_s = time.monotonic() - t0
                 break                       # a node died: stop the graph, report below
             time.sleep(0.05)
     finally:
@@ -249,6 +280,8 @@ def launch(opts: LaunchOptions) -> dict[str, Any]:
             if r.name == 'recorder_node':
                 time.sleep(0.5)             # let the tail of the run reach the recorder
             codes[r.name] = stop_node(r)
+            if not r.wall_s:
+                r.wall_s = time.monotonic() - t0
         for s, h in old.items():
             signal.signal(s, h)
     summary = None
@@ -257,18 +290,78 @@ def launch(opts: LaunchOptions) -> dict[str, Any]:
             summary = json.loads(summary_file.read_text())
         except (OSError, ValueError):
             summary = None
+    ends = [NodeEnd(r.name, codes[r.name], r.requested, r.early, r.log_path, r.wall_s)
+            for r in runs if r.name in codes]
+    failures = node_failures(ends, finished=summary is not None)
     return {'exit_codes': codes, 'summary': summary, 'log_dir': str(log_dir),
             'bag': str(opts.record) if opts.record else None,
+            'failures': [{'node': n, 'reason': why} for n, why in failures],
             'interrupted': bool(interrupted['signal']), 'wall_s': time.monotonic() - t0}
 
 
+def describe_exit(code: int) -> str:
+    """An exit code in words: ``exit 3``, ``killed by SIGTERM``."""
+    if code < 0:
+        try:
+            return f'killed by {signal.Signals(-code).name}'
+        except ValueError:
+            return f'killed by signal {-code}'
+    return f'exit {code}'
+
+
+def node_failures(ends: Sequence[NodeEnd], *, finished: bool) -> list[tuple[str, str]]:
+    """The nodes that did not end at the launcher's request, each with its reason.
+
+    A node fails when it was killed by a signal other than the SIGINT the launcher sent
+    (SIGKILL after the stop grace included), exited nonzero, or ended by itself while the
+    dynamics node still ran; the dynamics node fails unless it exited 0 with the run
+    finished (``finished``: its summary was written). The reason is the node's last ERROR
+    log line, else how it ended.
+    """
+    out = []
+    for e in ends:
+        status = describe_exit(e.code)
+        is_dynamics = e.name == 'dynamics_node'
+        if e.code > 0 or (e.code < 0 and not (e.requested and e.code == -signal.SIGINT)):
+            why = status
+        elif is_dynamics and not finished and e.code == 0 and not e.requested:
+            why = 'exit 0 before the run finished (no summary)'
+        elif is_dynamics and not finished and e.requested:
+            continue                        # stopped by the launcher (a signal, a node died)
+        elif not is_dynamics and e.early and not e.requested:
+            why = (f'{status} after {e.wall_s:.1f} s, before the dynamics node finished '
+                   '(it was not stopped by the launcher)')
+        else:
+            continue
+        detail = last_error_line(e.log_path) if e.log_path is not None else ''
+        out.append((e.name, f'{why}: {detail}' if detail else why))
+    return out
+
+
+def last_error_line(log_path: Path) -> str:
+    """The last ERROR of a node's log (rclpy's ``[ERROR] [stamp] [node]: text`` without the
+    prefix; or our ``error: ...``), else its last stop line (``node: stopped by SIGTERM``),
+    else the last line of a traceback; ``''`` when there is none."""
+    try:
+        lines = log_path.read_text(errors='replace').splitlines()
+    except OSError:
+        return ''
+    for line in reversed(lines):
+        if '[ERROR]' in line:
+            return line.split(']: ', 1)[-1].strip()
+        if line.startswith('error: '):
+            return line.removeprefix('error: ').strip()
+    for line in reversed(lines):
+        if ': stopped by SIG' in line:
+            return line.split(': ', 1)[1].strip()
+    if any(ln.startswith('Traceback') for ln in lines):
+        return next((ln.strip() for ln in reversed(lines) if ln.strip()), '')
+    return ''
+
+
 def failed_nodes(report: dict[str, Any]) -> list[str]:
-    """Nodes that exited with an error (a signal-stopped node counts as fine)."""
-    bad = []
-    for name, code in report['exit_codes'].items():
-        if code not in (0, -signal.SIGINT, -signal.SIGTERM, 130, 143):
-            bad.append(f'{name} (exit {code})')
-    return bad
+    """``name (reason)`` of each failed node of a :func:`launch` report."""
+    return [f'{f["node"]} ({f["reason"]})' for f in report.get('failures', ())]
 
 
 def record_problem(path: Path) -> str | None:
@@ -326,24 +419,23 @@ def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
     from terminal_sim_ros.scenario import load_scenario
     load_scenario(opts.scenario)            # a bad scenario is a one-line error, up front
     report = launch(opts)
-    bad = failed_nodes(report)
+    failures = report['failures']
+    # the nodes' own reasons first: a bag analysis of a broken run says little of its cause
+    for f in failures:
+        sys.stderr.write(f'terminal-sim: error: {f["node"]}: {f["reason"]}\n')
+    if failures:
+        sys.stderr.write(f'terminal-sim: logs in {report["log_dir"]}\n')
+        sys.stderr.flush()
     out: dict[str, Any] = {'summary': report['summary'], 'exit_codes': report['exit_codes'],
-                           'log_dir': report['log_dir'], 'wall_s': report['wall_s']}
+                           'failures': failures, 'log_dir': report['log_dir'],
+                           'wall_s': report['wall_s']}
     if opts.record is not None and (opts.record / 'metadata.yaml').is_file():
         out['bag'] = bag_report(opts.record, opts.namespace)
     if as_json:
         print(json.dumps(out, indent=2, default=str))
     else:
         print(format_report(out, opts))
-    if bad:
-        sys.stderr.write('terminal-sim: error: ' + ', '.join(bad) + f'; logs in '
-                         f'{report["log_dir"]}\n')
-        for name in bad:
-            log = Path(report['log_dir']) / f'{name.split()[0]}.log'
-            if log.is_file():
-                tail = log.read_text(errors='replace').strip().splitlines()[-5:]
-                for line in tail:
-                    sys.stderr.write(f'  [{name.split()[0]}] {line}\n')
+    if failures:
         return 1
     if report['interrupted']:
         return 130
@@ -352,15 +444,24 @@ def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
 
 def bag_report(path: Path, namespace: str = '') -> dict[str, Any]:
     """What the recorded bag holds: counts, and the run's summary read back from it (the
-    airplane of ``namespace``)."""
+    airplane of ``namespace``; ``error`` instead of ``analysis`` when the bag cannot be
+    analysed)."""
     from terminal_sim_ros.analysis import analyze, bag_columns
+    from terminal_sim_ros.bag.errors import BagError
     from terminal_sim_ros.bag.reader import read_bag, topic_counts
-    bag = read_bag(path)
-    counts = dict(topic_counts(bag))
-    cols, legs, points = bag_columns(bag, namespace)
-    a = analyze(cols, legs, points)
-    return {'path': str(path), 'messages': int(sum(counts.values())), 'topics': counts,
-            'analysis': a}
+    try:
+        bag = read_bag(path)
+        counts = dict(topic_counts(bag))
+    except (BagError, OSError) as err:
+        return {'path': str(path), 'messages': 0, 'topics': {}, 'error': str(err)}
+    out: dict[str, Any] = {'path': str(path), 'messages': int(sum(counts.values())),
+                           'topics': counts}
+    try:
+        cols, legs, points = bag_columns(bag, namespace)
+        out['analysis'] = analyze(cols, legs, points)
+    except (BagError, ValueError) as err:
+        out['error'] = str(err)
+    return out
 
 
 def format_report(out: dict[str, Any], opts: LaunchOptions) -> str:
@@ -390,8 +491,11 @@ def format_report(out: dict[str, Any], opts: LaunchOptions) -> str:
     if b:
         from terminal_sim_ros.analysis import format_analysis
         lines.append(f'bag: {b["path"]} ({b["messages"]} messages, {len(b["topics"])} topics)')
-        lines.append('read back from the bag:')
-        lines += ['  ' + ln for ln in format_analysis(b['analysis']).splitlines()]
+        if 'analysis' in b:
+            lines.append('read back from the bag:')
+            lines += ['  ' + ln for ln in format_analysis(b['analysis']).splitlines()]
+        else:
+            lines.append(f'  not analysed: {b.get("error", "")}')
     lines.append(f'logs: {out["log_dir"]}')
     return '\n'.join(lines)
 
