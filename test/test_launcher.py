@@ -7,7 +7,16 @@ from pathlib import Path
 import pytest
 
 from terminal_sim_ros.cli import main
-from terminal_sim_ros.launcher import LaunchOptions, graph_params, node_command, params_file
+from terminal_sim_ros.launcher import (
+    LaunchOptions,
+    NodeEnd,
+    format_report,
+    graph_params,
+    last_error_line,
+    node_command,
+    node_failures,
+    params_file,
+)
 
 
 def test_start_order_and_discovery_counts_with_recording(tmp_path: Path) -> None:
@@ -79,6 +88,63 @@ def test_existing_bag_directory_is_refused(tmp_path: Path,
                                            capsys: pytest.CaptureFixture[str]) -> None:
     assert main(['launch', 'crosswind_8mps', '--record', str(tmp_path)]) == 2
     assert 'exists' in capsys.readouterr().err
+
+
+def _end(name: str, code: int, *, requested: bool = True, early: bool = False,
+         log: Path | None = None) -> NodeEnd:
+    return NodeEnd(name, code, requested, early, log, 4.5)
+
+
+def test_a_finished_run_stopped_by_the_launcher_has_no_failures() -> None:
+    ends = [_end('dynamics_node', 0, requested=False), _end('wind_node', 0),
+            _end('autoland_node', -2), _end('recorder_node', 0)]
+    assert node_failures(ends, finished=True) == []
+
+
+def test_a_node_stopped_by_someone_else_fails_the_run(tmp_path: Path) -> None:
+    log = tmp_path / 'autoland_node.log'
+    log.write_text('[INFO] [1.0] [autoland_node]: flying\nautoland_node: stopped by SIGTERM\n')
+    ends = [_end('dynamics_node', 0), _end('autoland_node', 0, requested=False, early=True,
+                                           log=log)]
+    (name, why), = node_failures(ends, finished=False)
+    assert name == 'autoland_node'
+    assert why == ('exit 0 after 4.5 s, before the dynamics node finished (it was not '
+                   'stopped by the launcher): stopped by SIGTERM')
+
+
+@pytest.mark.parametrize('end, finished, want', [
+    (_end('wind_node', -9), True, 'killed by SIGKILL'),            # did not stop in time
+    (_end('wind_node', -15, requested=False, early=True), False, 'killed by SIGTERM'),
+    (_end('recorder_node', 1), True, 'exit 1'),
+    (_end('dynamics_node', 3, requested=False), False, 'exit 3'),
+    (_end('dynamics_node', 0, requested=False), False,
+     'exit 0 before the run finished (no summary)'),
+])
+def test_each_way_of_failing_is_named(end: NodeEnd, finished: bool, want: str) -> None:
+    assert node_failures([end], finished=finished) == [(end.name, want)]
+
+
+def test_the_reason_is_the_last_error_line(tmp_path: Path) -> None:
+    log = tmp_path / 'dynamics_node.log'
+    log.write_text('[ERROR] [5.0] [dynamics_node]: discovery timeout after 30 s: x\n'
+                   '[ERROR] [9.0] [dynamics_node]: lockstep timeout at t=0.020 s: no '
+                   'valid command\n[INFO] [9.1] [dynamics_node]: bye\n')
+    assert last_error_line(log) == 'lockstep timeout at t=0.020 s: no valid command'
+    log.write_text('error: parameter scenario: no_such: not found\n')
+    assert last_error_line(log) == 'parameter scenario: no_such: not found'
+    log.write_text('Traceback (most recent call last):\n  File "x"\nValueError: bad\n')
+    assert last_error_line(log) == 'ValueError: bad'
+    log.write_text('[INFO] [1.0] [wind_node]: ready\n')
+    assert last_error_line(log) == ''
+    assert last_error_line(tmp_path / 'missing.log') == ''
+
+
+def test_a_bag_that_cannot_be_analysed_is_one_line() -> None:
+    out = {'wall_s': 4.5, 'log_dir': 'logs', 'summary': None,
+           'bag': {'path': 'b', 'messages': 3, 'topics': {'/clock': 3},
+                   'error': 'b: no /aircraft/odom messages'}}
+    text = format_report(out, LaunchOptions('crosswind_8mps'))
+    assert 'not analysed: b: no /aircraft/odom messages' in text
 
 
 class _no_raise:

@@ -309,14 +309,16 @@ def test_lockstep_equals_offline_and_bad_commands_change_nothing(
 
     clean_v, dirty_v = finals['clean'].values, finals['dirty'].values
     assert finals['clean'].level == 0
-    for key in ('non_finite', 'unknown_name', 'length_mismatch', 'stale', 'future',
-                'clipped', 'commands_rejected'):
+    for key in ('non_finite', 'unknown_name', 'length_mismatch', 'unstamped', 'stale',
+                'future', 'wrong_stamp', 'clipped', 'commands_rejected'):
         assert clean_v[key] == '0', key
     periods = 50
     assert int(dirty_v['non_finite']) >= 3 * periods
     assert int(dirty_v['unknown_name']) >= 2 * periods
     assert int(dirty_v['length_mismatch']) >= periods
-    assert int(dirty_v['stale']) >= periods
+    # the stale answer (stamp - 0.1 s) is stamped 0 at t=0.1 s: unstamped
+    assert int(dirty_v['stale']) + int(dirty_v['unstamped']) >= periods
+    assert int(dirty_v['unstamped']) >= 1
     assert int(dirty_v['future']) >= periods
     assert int(dirty_v['clipped']) >= 2 * periods
     assert int(dirty_v['commands_rejected']) >= 6 * periods
