@@ -236,6 +236,11 @@ class ClockGuard:
             sub.callback = self._on_time_source
 
     @property
+    def active(self) -> bool:
+        """The node runs on /clock (``use_sim_time``)."""
+        return bool(self._ts.ros_time_is_active)
+
+    @property
     def rejected(self) -> int:
         """Samples held out so far."""
         c = self.counters
@@ -341,7 +346,8 @@ class Diagnostics:
         level, message = self.level, self.message
         counters: dict[str, int | float] = dict(self.counters)
         guard = getattr(self._node, 'clock_guard', None)
-        if isinstance(guard, ClockGuard):
+        if isinstance(guard, ClockGuard) and (guard.active or guard.counters['clock_accepted']
+                                              or guard.rejected):
             counters.update(guard.counters)
             if guard.rejected > self._clock_rejected:
                 level = max(level, self.WARN)
