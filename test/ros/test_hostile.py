@@ -33,6 +33,7 @@ from terminal_sim_ros.interface import topics as T
 from ros_graph_helpers import NodeProcess, wait_until
 
 SCENARIO = 'crosswind_8mps'
+FLOOD = 4000                 # spoofed odometry messages sent during the run
 NS = 1_000_000_000
 
 
@@ -181,8 +182,7 @@ def test_spoofed_odometry_flood_and_wall_clock_command(probe: Probe, tmp_path: P
         bad.pose.pose.orientation.w = 1.0
         unstamped = JointState(name=['throttle'], position=[0.0])      # stamp 0
         sent = 0
-        t_end = time.monotonic() + 2.0
-        while time.monotonic() < t_end:              # ~2000 messages a second for 2 s
+        while sent < FLOOD:                          # about 2000 a second, however long
             for k in range(20):
                 if k % 2:
                     bad.header.stamp.sec, bad.pose.pose.position.x = 1, math.nan
@@ -205,7 +205,6 @@ def test_spoofed_odometry_flood_and_wall_clock_command(probe: Probe, tmp_path: P
             launcher.wait()
     text = out.decode(errors='replace')
     assert launcher.returncode == 0, text
-    assert sent > 2000
     assert probe.value('wind_node', 'rejected_inputs') > 0          # the NaN odometry
     assert probe.value('autoland_node', 'rejected_inputs') > 0
     assert probe.value('dynamics_node', 'foreign_publishers') >= 1  # a second odometry source
