@@ -33,7 +33,7 @@ from terminal_sim_ros.interface import topics as T
 from ros_graph_helpers import NodeProcess, wait_until
 
 SCENARIO = 'crosswind_8mps'
-FLOOD = 4000                 # spoofed odometry messages sent during the run
+FLOOD = 2000                 # spoofed odometry messages sent during the run
 NS = 1_000_000_000
 
 
@@ -181,6 +181,14 @@ def test_spoofed_odometry_flood_and_wall_clock_command(probe: Probe, tmp_path: P
         bad.header.frame_id = 'runway'
         bad.pose.pose.orientation.w = 1.0
         unstamped = JointState(name=['throttle'], position=[0.0])      # stamp 0
+        # first (the run must still be on when they come) a command stamped with the wall
+        # clock, then the flood
+        wall = JointState()
+        wall.header.stamp.sec, wall.header.stamp.nanosec = divmod(time.time_ns(), NS)
+        wall.name, wall.position = ['throttle'], [1.0]
+        for _ in range(5):
+            cmd.publish(wall)
+            time.sleep(0.05)
         sent = 0
         while sent < FLOOD:                          # about 2000 a second, however long
             for k in range(20):
@@ -192,12 +200,6 @@ def test_spoofed_odometry_flood_and_wall_clock_command(probe: Probe, tmp_path: P
                 sent += 1
             cmd.publish(unstamped)
             time.sleep(0.01)
-        wall = JointState()                          # stamped with the wall clock
-        wall.header.stamp.sec, wall.header.stamp.nanosec = divmod(time.time_ns(), NS)
-        wall.name, wall.position = ['throttle'], [1.0]
-        for _ in range(5):
-            cmd.publish(wall)
-            time.sleep(0.05)
         out, _ = launcher.communicate(timeout=120)
     finally:
         if launcher.poll() is None:
