@@ -4,14 +4,14 @@ Subcommands: ``sim`` (run a scenario offline), ``trim`` (a steady flight conditi
 ``modes`` (the dynamic modes at a trim), ``analyze`` (the metrics of a recorded bag),
 ``sweep`` (a parametric sweep of landings on Dask) and ``report`` (the figures of the
 reference work). Bad arguments and bad files print one line
-(``terminal-sim: error: ...``) and exit with code 2.
+(``terminal-sim: error: ...``) and exit with code 2; ``analyze`` exits 1 when the bag could
+not give the whole analysis (printed all the same, with what is missing).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
-import json
 import math
 import sys
 from collections.abc import Callable, Sequence
@@ -20,9 +20,11 @@ from typing import Any, NoReturn
 
 from terminal_sim_ros.core import limits as LIM
 from terminal_sim_ros.core.errors import TerminalSimError
+from terminal_sim_ros.jsonout import dumps
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
+EXIT_INCOMPLETE = 1
 
 
 class _Parser(argparse.ArgumentParser):
@@ -122,7 +124,7 @@ def _cmd_sim(args: argparse.Namespace) -> int:
         sys.stderr.write(f'terminal-sim: wrote bag {info.path} ({info.message_count} '
                          f'messages, {info.size_bytes / 1e6:.1f} MB)\n')
     if args.json:
-        print(json.dumps(result.summary.to_dict(), indent=2))
+        print(dumps(result.summary.to_dict(), indent=2))
     else:
         print(_format_summary(scn.name, result.summary.to_dict()))
     return 0
@@ -146,7 +148,7 @@ def _cmd_trim(args: argparse.Namespace) -> int:
                                        'elevator_rad', 'aileron_rad', 'rudder_rad',
                                        'throttle')}
     if args.json:
-        print(json.dumps(out, indent=2))
+        print(dumps(out, indent=2))
     else:
         for k, v in out.items():
             unit = f' (deg {math.degrees(v):.3f})' if k.endswith('_rad') else ''
@@ -161,7 +163,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     items = [{'name': m.name, 'eigenvalue': [m.eigenvalue.real, m.eigenvalue.imag],
               'wn_radps': m.wn_radps, 'zeta': m.zeta} for m in ms]
     if args.json:
-        print(json.dumps(items, indent=2))
+        print(dumps(items, indent=2))
     else:
         for m in ms:
             print(f'{m.name:>13}: {m.eigenvalue.real:+.4f} {m.eigenvalue.imag:+.4f}j 1/s, '
@@ -170,17 +172,22 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
 
 def _cmd_analyze(args: argparse.Namespace) -> int:
-    from terminal_sim_ros.analysis import analyze, bag_columns, format_analysis, write_plots
-    from terminal_sim_ros.bag.reader import read_bag
-    cols, legs, points = bag_columns(read_bag(args.bag), args.namespace)
-    result = analyze(cols, legs, points)
+    """The analysis of a bag; exit 1 when the bag could not give all of it (each thing
+    missing on one ``terminal-sim: incomplete:`` line, and in the JSON's ``bag.missing``)."""
+    from terminal_sim_ros.analysis import format_analysis, write_plots
+    from terminal_sim_ros.analysis.from_bag import analyze_bag
+    res = analyze_bag(args.bag, args.namespace)
+    for line in res.warnings:
+        sys.stderr.write(f'terminal-sim: warning: {line}\n')
+    for line in res.missing:
+        sys.stderr.write(f'terminal-sim: incomplete: {line}\n')
     if args.plots is not None:
-        write_plots(cols, legs, points, args.plots)
+        write_plots(res.columns, res.legs, res.points, args.plots)
     if args.json:
-        print(json.dumps(result.to_dict(), indent=2))
+        print(dumps(res.to_dict(), indent=2))
     else:
-        print(format_analysis(result))
-    return 0
+        print(format_analysis(res.analysis))
+    return EXIT_INCOMPLETE if res.missing else 0
 
 
 def _workers(value: str) -> int:

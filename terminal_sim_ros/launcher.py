@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
+from terminal_sim_ros import jsonout
 from terminal_sim_ros.core.aircraft import config_dirs
 from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.interface.topics import namespace_path
@@ -432,7 +433,7 @@ def run_cli(opts: LaunchOptions, *, as_json: bool = False) -> int:
     if opts.record is not None and (opts.record / 'metadata.yaml').is_file():
         out['bag'] = bag_report(opts.record, opts.namespace)
     if as_json:
-        print(json.dumps(out, indent=2, default=str))
+        print(jsonout.dumps(out, indent=2, default=str))
     else:
         print(format_report(out, opts))
     if failures:

@@ -1,11 +1,12 @@
 """Read a bag (directory or ``.mcap``) into per-topic arrays, also when it was cut off.
 
-:func:`read_bag` opens the bag with rosbags' ``AnyReader`` and returns, per topic, the log
-times and every numeric field as an array (paths as in the message: ``pose.pose.position.x``;
-JointState ``position`` is (n, joints)). The types are the bag's own embedded definitions,
-their RIHS01 hashes checked. A file without a summary (the recorder was killed, or the
-file was cut) cannot be opened by ``AnyReader``; it is then scanned record by record and
-read up to its last complete chunk, decoded the same way, and marked ``complete=False``.
+:func:`read_bag` reads the bag's files record by record (:mod:`terminal_sim_ros.bag.scan`)
+and returns, per topic, the log times and every numeric field as an array (paths as in the
+message: ``pose.pose.position.x``; JointState ``position`` is (n, joints)). The types are
+the bag's own embedded definitions (rosbags' typesys), their RIHS01 hashes checked. A
+damaged chunk is skipped, a file cut off (a killed recorder, a truncated copy) is read up
+to its last complete chunk; :attr:`BagData.missing` says what was lost and
+``complete=False`` marks such a bag.
 
 :func:`history_columns` turns the simulator's topics back into the core's frames and the
 columns of :meth:`terminal_sim_ros.core.simulation.History.columns` (names and units of
@@ -28,6 +29,7 @@ import yaml
 
 from terminal_sim_ros.bag.cdr import FixedLayout
 from terminal_sim_ros.bag.errors import BagError
+from terminal_sim_ros.bag.scan import Channel, FileScan, Loss, Schema, scan_file
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.interface import codecs as K
 from terminal_sim_ros.interface import frames as F
@@ -45,7 +47,6 @@ if TYPE_CHECKING:
     from rosbags.typesys.store import Typestore
 
 IArr = npt.NDArray[np.int64]
-_MCAP_MAGIC = b'\x89MCAP0\r\n'
 _BASE, _NAME, _SEQUENCE = 1, 2, 4      # rosbags field kinds (3: a fixed-length array)
 _NUMERIC = {'bool', 'byte', 'char', 'int8', 'uint8', 'int16', 'uint16', 'int32', 'uint32',
             'int64', 'uint64', 'float32', 'float64'}
@@ -106,10 +107,16 @@ class BagData:
     Attributes:
         path: what was opened.
         topics: by absolute name.
-        complete: the file(s) had their summary and, for a directory, ``metadata.yaml``;
-            ``False`` when they were read up to the last complete chunk.
+        complete: every message the files and ``metadata.yaml`` announce was read
+            (``missing`` is empty).
         metadata: rosbag2's bag metadata (from ``metadata.yaml`` or the ``rosbag2`` record).
-        notes: what was wrong with an incomplete bag.
+        notes: what was wrong: the ``missing`` lines, then warnings about damage that lost
+            nothing.
+        missing: what could not be read (one line each: damaged chunks with their topics,
+            time range and message count, a cut-off file, counts short of those
+            announced, a ``metadata.yaml`` that disagrees with the files).
+        losses: the damaged chunks, as :class:`terminal_sim_ros.bag.scan.Loss`.
+        cut_at_s: the last message time read (s) of a file that was cut off, else None.
     """
 
     path: Path
@@ -117,6 +124,9 @@ class BagData:
     complete: bool
     metadata: dict[str, Any] | None
     notes: tuple[str, ...] = field(default=())
+    missing: tuple[str, ...] = field(default=())
+    losses: tuple[Loss, ...] = field(default=())
+    cut_at_s: float | None = None
 
     def __getitem__(self, name: str) -> TopicData:
         try:
@@ -131,7 +141,14 @@ class BagData:
 
 # --- opening ---------------------------------------------------------------------------------
 def read_bag(path: str | os.PathLike[str], *, topics: Iterable[str] | None = None) -> BagData:
-    """Read a bag directory or ``.mcap`` file.
+    """Read a bag directory or ``.mcap`` file, past damage (:mod:`.scan`).
+
+    What could not be read is said in :attr:`BagData.missing` (then ``complete`` is false):
+    damaged chunks (topic, time range, message count), a file cut off before its summary
+    (``bag ends at 16.6 s: cut off``), fewer messages than the file's statistics or
+    ``metadata.yaml`` announce, or a ``metadata.yaml`` that disagrees with the files.
+    Damage that loses nothing (a missing or unreadable ``metadata.yaml``, a repeated chunk,
+    a data-section record the summary overrides) is a warning in :attr:`BagData.notes`.
 
     Args:
         path: the bag directory (with or without ``metadata.yaml``) or one ``.mcap`` file.
@@ -139,50 +156,177 @@ def read_bag(path: str | os.PathLike[str], *, topics: Iterable[str] | None = Non
 
     Raises:
         BagError: no such bag, not an MCAP file, a type hash that does not match its
-            definition, or nothing readable in it.
+            definition, messages that do not decode as their type, or nothing readable.
     """
     p = Path(path)
     wanted = None if topics is None else {T.absolute(t) for t in topics}
     if not p.exists():
         raise BagError(f'{p}: no such bag (directory or .mcap file)')
-    notes: list[str] = []
+    missing: list[str] = []
+    warnings: list[str] = []
+    meta_yaml = None
     if p.is_dir():
-        meta_file = p / 'metadata.yaml'
         files = _mcap_files(p)
-        metadata = _metadata_yaml(meta_file) if meta_file.is_file() else None
-        if metadata is None:
-            notes.append(f'{meta_file}: missing (the recording was not closed)')
+        meta_file = p / 'metadata.yaml'
+        if not meta_file.is_file():
+            warnings.append(f'{meta_file}: missing (the recording was not closed)')
         else:
             try:
-                raw = _read_any(p, wanted)
-                return BagData(p, _decode_all(*raw), True, metadata, ())
-            except HashMismatchError:
-                raise
+                meta_yaml = _metadata_yaml(meta_file)
             except BagError as err:
-                notes.append(str(err))
+                warnings.append(f'{err}: not used')
     else:
         files = [p]
-        metadata = None
-    parts = []
-    complete = metadata is not None or p.is_file()
-    for f in files:
-        try:
-            parts.append(_read_any(f, wanted))
-        except HashMismatchError:
-            raise
-        except BagError as err:
-            notes.append(str(err))
-            salvaged, meta, why = _salvage(f, wanted)
-            notes.append(why)
-            parts.append(salvaged)
-            metadata = metadata or meta
-            complete = False
-    if not parts:
-        raise BagError(f'{p}: no .mcap file in the bag directory')
-    store, rawmsgs = _merge(parts)
-    if metadata is None:
-        metadata = _metadata_record(files)
-    return BagData(p, _decode_all(store, rawmsgs), complete, metadata, tuple(notes))
+    scans = [scan_file(f, wanted) for f in files]
+    raw: RawTopics = {}
+    store = None
+    losses: list[Loss] = []
+    cut_at_s = None
+    for sc in scans:
+        store = _store_from_schemas(sc.path, sc.schemas.values(), sc.channels.values(), store)
+        warnings.extend(sc.notes)
+        got = _file_messages(sc, raw, missing)
+        losses.extend(sc.losses)
+        missing.extend(f'{sc.path}: lost {_loss_text(sc, loss)}' for loss in sc.losses)
+        if sc.expected is not None:
+            short = [(sc.topic(cid), got.get(cid, 0), n) for cid, n in sorted(sc.expected.items())
+                     if (wanted is None or sc.topic(cid) in wanted) and got.get(cid, 0) != n]
+            if short:
+                missing.append(_short_line(f'{sc.path} (statistics)', short))
+        if sc.data_crc_bad and not sc.summary_ok and not sc.losses:
+            missing.append(f'{sc.path}: data section CRC mismatch and no valid summary to '
+                           'check the schema and channel records against')
+        if sc.cut:
+            last = max((m[0] for ms in sc.messages.values() for m in ms), default=None)
+            cut_at_s = None if last is None else float(S.time_s(np.int64(last)))
+            ends = 'before its first message' if cut_at_s is None else \
+                f'at {cut_at_s:.1f} s'
+            missing.append(f'{sc.path}: bag ends {ends}: cut off (no summary or footer after '
+                           f'byte {sc.cut_offset}; {sc.chunks_read} complete chunks read)')
+    assert store is not None
+    metadata = meta_yaml if meta_yaml is not None else \
+        next((sc.metadata for sc in reversed(scans) if sc.metadata is not None), None)
+    if meta_yaml is not None:
+        missing.extend(_check_metadata(p / 'metadata.yaml', meta_yaml, raw, files, wanted))
+    elif not all(sc.summary_ok for sc in scans):
+        for sc in scans:            # the recorder's metadata record written at close
+            if sc.metadata is not None and not sc.summary_ok:
+                missing.extend(_check_counts(f'{sc.path} (rosbag2 metadata record)',
+                                             sc.metadata, raw, wanted, only_fewer=True))
+    return BagData(p, _decode_all(store, raw), not missing, metadata,
+                   tuple(missing + warnings), tuple(missing), tuple(losses), cut_at_s)
+
+
+def _file_messages(sc: FileScan, raw: RawTopics, missing: list[str]) -> dict[int, int]:
+    """Add one file's messages to ``raw`` by topic; messages per channel id."""
+    got: dict[int, int] = {}
+    for cid, msgs in sc.messages.items():
+        ch = sc.channels.get(cid)
+        sch = sc.schemas.get(ch.schema_id) if ch is not None else None
+        if ch is None or sch is None:
+            missing.append(f'{sc.path}: lost {len(msgs)} messages of channel {cid}: no '
+                           f'{"channel" if ch is None else "schema"} record for it')
+            continue
+        entry = raw.setdefault(ch.topic, (sch.name, [], []))
+        if entry[0] != sch.name:
+            raise BagError(f'{sc.path}: topic {ch.topic} recorded as {entry[0]} and '
+                           f'{sch.name}')
+        entry[1].extend(m[0] for m in msgs)
+        entry[2].extend(m[3] for m in msgs)
+        got[cid] = len(msgs)
+    for ch in sc.channels.values():          # topics with no message keep their type
+        sch = sc.schemas.get(ch.schema_id)
+        if sch is not None:
+            raw.setdefault(ch.topic, (sch.name, [], []))
+    return got
+
+
+def _loss_text(sc: FileScan, loss: Loss) -> str:
+    if loss.counts and len(loss.counts) <= 3:
+        what = ', '.join(f'{n} messages of {t}' for t, n in sorted(loss.counts.items()))
+    elif loss.counts:
+        per = set(loss.counts.values())
+        what = (f'{sum(loss.counts.values())} messages of {len(loss.counts)} topics'
+                + (f' ({per.pop()} each)' if len(per) == 1 else ''))
+    else:
+        what = 'messages (count unknown)'
+    when = ''
+    if loss.start_ns is not None and loss.end_ns is not None:
+        when = (f' from {S.time_s(np.int64(loss.start_ns)):.2f} s to '
+                f'{S.time_s(np.int64(loss.end_ns)):.2f} s')
+    return f'{what}{when} ({loss.why})'
+
+
+def _short_line(source: str, short: list[tuple[str, int, int]]) -> str:
+    """One line for the topics whose message count differs from the announced one."""
+    parts = [f'{t} {got} of {n}' for t, got, n in short]
+    more = f', and {len(parts) - 3} more' if len(parts) > 3 else ''
+    return (f'{source}: {len(short)} topics hold other message counts than announced '
+            f'(read of announced): {", ".join(parts[:3])}{more}')
+
+
+def _counts_of(meta: Mapping[str, Any]) -> dict[str, tuple[str, int]]:
+    """topic -> (type, message count) of rosbag2 bag metadata (BagError if malformed)."""
+    out = {}
+    try:
+        for entry in meta.get('topics_with_message_count') or []:
+            tm = entry['topic_metadata']
+            out[str(tm['name'])] = (str(tm['type']), int(entry['message_count']))
+    except (KeyError, TypeError, ValueError, AttributeError) as err:
+        raise BagError(f'topics_with_message_count malformed ({type(err).__name__})') from None
+    return out
+
+
+def _check_counts(source: str, meta: Mapping[str, Any], raw: RawTopics,
+                  wanted: set[str] | None, *, only_fewer: bool = False) -> list[str]:
+    """What the metadata announces and ``raw`` lacks (or, unless ``only_fewer``, differs)."""
+    try:
+        counts = _counts_of(meta)
+    except BagError as err:
+        return [f'{source}: {err}']
+    out = []
+    short: list[tuple[str, int, int]] = []
+    for topic, (msgtype, n) in sorted(counts.items()):
+        if wanted is not None and topic not in wanted:
+            continue
+        have = raw.get(topic)
+        got = len(have[1]) if have is not None else 0
+        if have is not None and have[0] != msgtype and not only_fewer:
+            out.append(f'{source}: {topic} is {msgtype}, the file records {have[0]}')
+        if got < n or (got != n and not only_fewer):
+            short.append((topic, got, n))
+    if short:
+        out.append(_short_line(source, short))
+    if not only_fewer:
+        extra = sorted(t for t, e in raw.items() if t not in counts and e[1]
+                       and (wanted is None or t in wanted))
+        if extra:
+            out.append(f'{source}: does not list {", ".join(extra)}')
+    return out
+
+
+def _check_metadata(path: Path, meta: Mapping[str, Any], raw: RawTopics, files: list[Path],
+                    wanted: set[str] | None) -> list[str]:
+    """How ``metadata.yaml`` disagrees with what the files hold."""
+    out = _check_counts(str(path), meta, raw, wanted)
+    listed = meta.get('relative_file_paths')
+    if isinstance(listed, list):
+        absent = [str(f) for f in listed if not (path.parent / str(f)).is_file()]
+        if absent:
+            out.append(f'{path}: lists {", ".join(absent)}, not in the bag directory')
+    try:
+        start = int(meta['starting_time']['nanoseconds_since_epoch'])
+        duration = int(meta['duration']['nanoseconds'])
+    except (KeyError, TypeError, ValueError):
+        return out + [f'{path}: no starting_time or duration']
+    times = [t for topic, (_, ts, _) in raw.items() if wanted is None or topic in wanted
+             for t in (min(ts, default=None), max(ts, default=None)) if t is not None]
+    if wanted is None and times and (min(times) != start or max(times) != start + duration):
+        out.append(f'{path}: says the bag spans {S.time_s(np.int64(start)):.2f} s to '
+                   f'{S.time_s(np.int64(start + duration)):.2f} s, the files '
+                   f'{S.time_s(np.int64(min(times))):.2f} s to '
+                   f'{S.time_s(np.int64(max(times))):.2f} s')
+    return out
 
 
 def _mcap_files(d: Path) -> list[Path]:
@@ -196,23 +340,9 @@ def _metadata_yaml(path: Path) -> dict[str, Any]:
     try:
         doc = yaml.safe_load(path.read_text(encoding='utf-8'))
         return dict(doc['rosbag2_bagfile_information'])
-    except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
-        raise BagError(f'{path}: not a rosbag2 metadata file ({err})') from None
-
-
-def _metadata_record(files: list[Path]) -> dict[str, Any] | None:
-    """The last ``rosbag2`` metadata record of the files, if any is readable."""
-    from mcap.reader import make_reader
-    found = None
-    for f in files:
-        try:
-            with f.open('rb') as fh:
-                for rec in make_reader(fh).iter_metadata():
-                    if rec.name == 'rosbag2':
-                        found = yaml.safe_load(rec.metadata['serialized_metadata'])
-        except Exception:          # noqa: BLE001 - a damaged summary: the metadata is optional
-            continue
-    return found
+    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError, UnicodeDecodeError
+            ) as err:
+        raise BagError(f'{path}: not a rosbag2 metadata file ({type(err).__name__})') from None
 
 
 class HashMismatchError(BagError):
@@ -223,164 +353,39 @@ class HashMismatchError(BagError):
 RawTopics = dict[str, tuple[str, list[int], list[bytes]]]
 
 
-def _read_any(path: Path, wanted: set[str] | None) -> tuple[Typestore, RawTopics]:
-    """Raw messages through rosbags' AnyReader (complete files only)."""
-    from rosbags.highlevel import AnyReader, AnyReaderError
-    raw: RawTopics = {}
-    try:
-        with AnyReader([path]) as reader:
-            conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
-            for c in conns:
-                entry = raw.setdefault(c.topic, (c.msgtype, [], []))
-                if entry[0] != c.msgtype:
-                    raise BagError(f'{path}: topic {c.topic} has two types')
-            if conns:       # one pass over the chunks for all topics
-                for c, t, data in reader.messages(connections=conns):
-                    entry = raw[c.topic]
-                    entry[1].append(t)
-                    entry[2].append(bytes(data))
-            store = reader.typestore
-    except (AnyReaderError, FileNotFoundError, ValueError, OSError) as err:
-        if 'hash mismatch' in str(err):
-            raise HashMismatchError(f'{path}: a type hash does not match its '
-                                    f'definition: {err}') from None
-        raise BagError(f'{path}: rosbags cannot open it: {err}') from None
-    if path.is_file():      # rosbags checks the hashes of metadata.yaml, not the channels'
-        from mcap.reader import make_reader
-        with path.open('rb') as fh:
-            summary = make_reader(fh).get_summary()
-        if summary is not None:
-            _store_from_schemas(path, summary.schemas.values(), summary.channels.values(),
-                                store)
-    return store, raw
-
-
-def _salvage(path: Path, wanted: set[str] | None
-             ) -> tuple[tuple[Typestore, RawTopics], dict[str, Any] | None, str]:
-    """Scan a file without a (valid) summary record by record, to its last complete chunk.
-
-    A record counts when all the bytes its length field announces are in the file; a chunk
-    also needs its CRC to match. The scan stops at the first record that fails.
-    """
-    import mmap
-    from io import BytesIO
-
-    from mcap.data_stream import ReadDataStream
-    from mcap.opcode import Opcode
-    from mcap.records import Channel, Chunk, Message, Metadata, Schema
-    from mcap.stream_reader import breakup_chunk
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, Channel] = {}
-    raw: RawTopics = {}
-    meta = None
-    chunks = 0
-
-    def take(rec: Any) -> None:
-        nonlocal meta
-        if isinstance(rec, Schema):
-            schemas[rec.id] = rec
-        elif isinstance(rec, Channel):
-            channels[rec.id] = rec
-        elif isinstance(rec, Message):
-            ch = channels.get(rec.channel_id)
-            if ch is None or (wanted is not None and ch.topic not in wanted):
-                return
-            sc = schemas.get(ch.schema_id)
-            entry = raw.setdefault(ch.topic, (sc.name if sc else '', [], []))
-            entry[1].append(rec.log_time)
-            entry[2].append(bytes(rec.data))
-        elif isinstance(rec, Metadata) and rec.name == 'rosbag2':
-            meta = yaml.safe_load(rec.metadata.get('serialized_metadata', '')) or None
-
-    readers: dict[int, Any] = {Opcode.SCHEMA: Schema.read, Opcode.CHANNEL: Channel.read,
-                               Opcode.METADATA: Metadata.read}
-    try:
-        with path.open('rb') as fh:
-            size = os.fstat(fh.fileno()).st_size
-            if size < len(_MCAP_MAGIC):
-                raise BagError(f'{path}: not an MCAP bag, or nothing complete in it '
-                               f'({size} bytes)')
-            with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as data:
-                if data[:len(_MCAP_MAGIC)] != _MCAP_MAGIC:
-                    raise BagError(f'{path}: not an MCAP file (bad magic)')
-                pos = len(_MCAP_MAGIC)
-                why = f'{path}: cut off in the summary after {{chunks}} complete chunks'
-                while True:
-                    if pos + 9 > size:
-                        why = f'{path}: cut off after {{chunks}} complete chunks'
-                        break
-                    op = data[pos]
-                    length = int.from_bytes(data[pos + 1:pos + 9], 'little')
-                    end = pos + 9 + length
-                    if end > size:
-                        why = (f'{path}: cut off inside a record at byte {pos}; read '
-                               '{chunks} complete chunks')
-                        break
-                    body = ReadDataStream(BytesIO(data[pos + 9:end]))
-                    try:
-                        if op == Opcode.CHUNK:
-                            for rec in breakup_chunk(Chunk.read(body), validate_crc=True):
-                                take(rec)
-                            chunks += 1
-                        elif op == Opcode.MESSAGE:
-                            take(Message.read(body, length))
-                        elif op in readers:
-                            take(readers[op](body))
-                        elif op in (Opcode.DATA_END, Opcode.FOOTER):
-                            break
-                    except Exception as err:   # noqa: BLE001 - any damage ends the scan
-                        why = (f'{path}: damaged record at byte {pos} ({type(err).__name__}); '
-                               'read {chunks} complete chunks')
-                        break
-                    pos = end
-    except OSError as err:
-        raise BagError(f'{path}: cannot read: {err.strerror}') from None
-    why = why.format(chunks=chunks)
-    if not schemas or not channels:
-        raise BagError(f'{path}: nothing complete in it ({why})')
-    store = _store_from_schemas(path, schemas.values(), channels.values())
-    return (store, raw), meta, why
-
-
-def _store_from_schemas(path: Path, schemas: Iterable[Any], channels: Iterable[Any],
+def _store_from_schemas(path: Path, schemas: Iterable[Schema], channels: Iterable[Channel],
                         store: Typestore | None = None) -> Typestore:
-    """A typestore from embedded ros2msg schemas (or ``store``), with every channel's
-    ``topic_type_hash`` checked against its definition, as AnyReader checks metadata.yaml's.
+    """A typestore from embedded ros2msg schemas (added to ``store`` when given), with every
+    channel's ``topic_type_hash`` checked against its definition (the RIHS01 of REP 2016).
     """
-    from rosbags.typesys import Stores, TypesysError, get_types_from_msg, get_typestore
-    build = store is None
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
     store = get_typestore(Stores.EMPTY) if store is None else store
     by_id = {}
     for s in schemas:
-        if build:
-            if s.encoding != 'ros2msg':
-                raise BagError(f'{path}: schema {s.name} has encoding {s.encoding!r}; only '
-                               'ros2msg is read')
+        if s.encoding != 'ros2msg':
+            raise BagError(f'{path}: schema {s.name} has encoding {s.encoding!r}; only '
+                           'ros2msg is read')
+        if s.name not in store.fielddefs:
             try:
                 store.register(get_types_from_msg(s.data.decode('utf-8'), s.name))
-            except TypesysError as err:
-                raise BagError(f'{path}: schema {s.name}: {err}') from None
+            except Exception as err:  # noqa: BLE001 - rosbags' parser raises many kinds
+                raise BagError(f'{path}: schema {s.name}: not a message definition '
+                               f'({type(err).__name__}: {str(err)[:200]})') from None
         by_id[s.id] = s.name
     for ch in channels:
         digest = ch.metadata.get('topic_type_hash', '')
         name = by_id.get(ch.schema_id)
-        if digest and name in store.fielddefs and store.hash_rihs01(name) != digest:
+        if not digest or name not in store.fielddefs:
+            continue
+        try:
+            mine = store.hash_rihs01(name)
+        except Exception as err:  # noqa: BLE001 - a definition naming a missing type
+            raise BagError(f'{path}: schema {name}: cannot be hashed ({type(err).__name__}: '
+                           f'{str(err)[:200]})') from None
+        if mine != digest:
             raise HashMismatchError(f'{path}: {ch.topic}: type hash {digest} does not '
                                     f'match the definition of {name}')
     return store
-
-
-def _merge(parts: list[tuple[Typestore, RawTopics]]) -> tuple[Typestore, RawTopics]:
-    store = parts[0][0]
-    merged: RawTopics = {}
-    for st, raw in parts:
-        if st is not store:
-            store.register({k: v for k, v in st.fielddefs.items() if k not in store.fielddefs})
-        for topic, (msgtype, times, datas) in raw.items():
-            entry = merged.setdefault(topic, (msgtype, [], []))
-            entry[1].extend(times)
-            entry[2].extend(datas)
-    return store, merged
 
 
 # --- decoding ---------------------------------------------------------------------------------
@@ -390,7 +395,13 @@ def _decode_all(store: Typestore, raw: RawTopics) -> dict[str, TopicData]:
         order = np.argsort(np.asarray(times, dtype=np.int64), kind='stable')
         t = np.asarray(times, dtype=np.int64)[order]
         ds = [datas[i] for i in order]
-        out[topic] = _decode_topic(store, topic, msgtype, t, ds)
+        try:
+            out[topic] = _decode_topic(store, topic, msgtype, t, ds)
+        except BagError:
+            raise
+        except Exception as err:  # noqa: BLE001 - CDR bytes that are not their type
+            raise BagError(f'{topic}: messages do not decode as {msgtype} '
+                           f'({type(err).__name__}: {str(err)[:200]})') from None
     return out
 
 

@@ -41,7 +41,6 @@ the final ``/diagnostics`` status and optionally written as JSON. Services ``~/r
 from __future__ import annotations
 
 import importlib
-import json
 import time
 from collections import deque
 from collections.abc import Mapping
@@ -53,6 +52,7 @@ import numpy as np
 import numpy.typing as npt
 from rclpy.node import Node
 
+from terminal_sim_ros import jsonout
 from terminal_sim_ros.bag.messages import MessageEncoder, Rows, topic_fields
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.interface import frames as C
@@ -569,7 +569,7 @@ class DynamicsNode(Node, ManagedNode):
         if self.cfg.summary_file:
             try:
                 path = Path(self.cfg.summary_file)
-                path.write_text(json.dumps(summary, indent=2) + '\n')
+                path.write_text(jsonout.dumps(summary, indent=2) + '\n')
             except OSError as err:
                 self._fail(EXIT_FAILED, f'summary_file: {err}')
                 return

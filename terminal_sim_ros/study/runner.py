@@ -21,7 +21,6 @@ about 10 ms).
 
 from __future__ import annotations
 
-import json
 import logging
 import math
 import multiprocessing
@@ -33,6 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
+from terminal_sim_ros import jsonout
 from terminal_sim_ros.blas import one_blas_thread
 from terminal_sim_ros.io_atomic import write_text, write_with
 from terminal_sim_ros.sigint import start_workers_ignoring_sigint
@@ -277,7 +277,7 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
     summary = None
     if isinstance(spec, MonteCarloSpec):
         summary = monte_carlo.summarize(spec, table)
-        write_text(out / SUMMARY_NAME, json.dumps(summary, indent=2, allow_nan=True) + '\n')
+        write_text(out / SUMMARY_NAME, jsonout.dumps(summary, indent=2) + '\n')
     return SweepResult(table, len(todo), reused, parquet, csv, time.perf_counter() - t0,
                        summary, state['start_s'])
 

@@ -123,6 +123,8 @@ def test_cli_analyze_prints_json_and_writes_plots(bag_path: Path, tmp_path: Path
     assert main(['analyze', str(bag_path), '--json', '--plots', str(tmp_path / 'p')]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out['touchdown']['order'] == ['left', 'right', 'nose']
+    bag = out.pop('bag')
+    assert bag['complete'] and bag['missing'] == [] and bag['cut_at_s'] is None
     assert out == json.loads(json.dumps(both[1].to_dict()))
     assert len(list((tmp_path / 'p').glob('*.png'))) == 4
     assert main(['analyze', str(bag_path)]) == 0

@@ -74,8 +74,14 @@ def test_truncated_file_reads_its_complete_chunks(clock_bag: tuple[Path, np.ndar
         assert 0 < want < len(t)
     for path in (out, out / 'clock_0.mcap'):
         bag = read_bag(path)
-        assert not bag.complete
+        # cut in the summary: every message is there (the data section CRC holds), a
+        # warning says the file is cut; cut in the data: the bag is incomplete
+        assert bag.complete == isinstance(where, str)
         assert any('cut off' in n for n in bag.notes)
+        if not isinstance(where, str):
+            end_s = t[want - 1] / 1e9
+            assert any(f'bag ends at {end_s:.1f} s: cut off' in n for n in bag.missing)
+            assert bag.cut_at_s == pytest.approx(end_s)
         clock = bag[T.CLOCK]
         assert len(clock) == want
         np.testing.assert_array_equal(clock.log_time_ns, t[:want])
