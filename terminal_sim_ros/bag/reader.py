@@ -17,6 +17,7 @@ alike.
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -29,7 +30,7 @@ import yaml
 
 from terminal_sim_ros.bag.cdr import FixedLayout
 from terminal_sim_ros.bag.errors import BagError
-from terminal_sim_ros.bag.scan import Channel, FileScan, Loss, Schema, scan_file
+from terminal_sim_ros.bag.scan import Channel, FileScan, Loss, Schema, load_yaml, scan_file
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.interface import codecs as K
 from terminal_sim_ros.interface import frames as F
@@ -109,7 +110,7 @@ class BagData:
         topics: by absolute name.
         complete: every message the files and ``metadata.yaml`` announce was read
             (``missing`` is empty).
-        metadata: rosbag2's bag metadata (from ``metadata.yaml`` or the ``rosbag2`` record).
+        metadata_source: where :attr:`metadata` comes from.
         notes: what was wrong: the ``missing`` lines, then warnings about damage that lost
             nothing.
         missing: what could not be read (one line each: damaged chunks with their topics,
@@ -122,11 +123,18 @@ class BagData:
     path: Path
     topics: dict[str, TopicData]
     complete: bool
-    metadata: dict[str, Any] | None
+    metadata_source: dict[str, Any] | FileScan | None = field(repr=False)
     notes: tuple[str, ...] = field(default=())
     missing: tuple[str, ...] = field(default=())
     losses: tuple[Loss, ...] = field(default=())
     cut_at_s: float | None = None
+
+    @functools.cached_property
+    def metadata(self) -> dict[str, Any] | None:
+        """rosbag2's bag metadata: ``metadata.yaml``'s, else the last file's ``rosbag2``
+        record (parsed when first asked for)."""
+        src = self.metadata_source
+        return src.metadata if isinstance(src, FileScan) else src
 
     def __getitem__(self, name: str) -> TopicData:
         try:
@@ -179,11 +187,11 @@ def read_bag(path: str | os.PathLike[str], *, topics: Iterable[str] | None = Non
         files = [p]
     scans = [scan_file(f, wanted) for f in files]
     raw: RawTopics = {}
-    store = None
     losses: list[Loss] = []
     cut_at_s = None
+    store = _typestore(scans)
     for sc in scans:
-        store = _store_from_schemas(sc.path, sc.schemas.values(), sc.channels.values(), store)
+        _check_hashes(sc.path, store, sc.schemas, sc.channels.values())
         warnings.extend(sc.notes)
         got = _file_messages(sc, raw, missing)
         losses.extend(sc.losses)
@@ -203,16 +211,15 @@ def read_bag(path: str | os.PathLike[str], *, topics: Iterable[str] | None = Non
                 f'at {cut_at_s:.1f} s'
             missing.append(f'{sc.path}: bag ends {ends}: cut off (no summary or footer after '
                            f'byte {sc.cut_offset}; {sc.chunks_read} complete chunks read)')
-    assert store is not None
-    metadata = meta_yaml if meta_yaml is not None else \
-        next((sc.metadata for sc in reversed(scans) if sc.metadata is not None), None)
+    metadata: dict[str, Any] | FileScan | None = meta_yaml if meta_yaml is not None else \
+        next((sc for sc in reversed(scans) if sc.metadata_text), None)
     if meta_yaml is not None:
         missing.extend(_check_metadata(p / 'metadata.yaml', meta_yaml, raw, files, wanted))
     elif not all(sc.summary_ok for sc in scans):
         for sc in scans:            # the recorder's metadata record written at close
-            if sc.metadata is not None and not sc.summary_ok:
+            if not sc.summary_ok and (md := sc.metadata) is not None:
                 missing.extend(_check_counts(f'{sc.path} (rosbag2 metadata record)',
-                                             sc.metadata, raw, wanted, only_fewer=True))
+                                             md, raw, wanted, only_fewer=True))
     return BagData(p, _decode_all(store, raw), not missing, metadata,
                    tuple(missing + warnings), tuple(missing), tuple(losses), cut_at_s)
 
@@ -338,7 +345,7 @@ def _mcap_files(d: Path) -> list[Path]:
 
 def _metadata_yaml(path: Path) -> dict[str, Any]:
     try:
-        doc = yaml.safe_load(path.read_text(encoding='utf-8'))
+        doc = load_yaml(path.read_text(encoding='utf-8'))
         return dict(doc['rosbag2_bagfile_information'])
     except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError, UnicodeDecodeError
             ) as err:
@@ -353,28 +360,46 @@ class HashMismatchError(BagError):
 RawTopics = dict[str, tuple[str, list[int], list[bytes]]]
 
 
-def _store_from_schemas(path: Path, schemas: Iterable[Schema], channels: Iterable[Channel],
-                        store: Typestore | None = None) -> Typestore:
-    """A typestore from embedded ros2msg schemas (added to ``store`` when given), with every
-    channel's ``topic_type_hash`` checked against its definition (the RIHS01 of REP 2016).
-    """
+def _typestore(scans: list[FileScan]) -> Typestore:
+    """The typestore of the files' embedded schemas (the first file's definition of a type
+    wins), built once per distinct set of definitions."""
+    by_name: dict[str, Schema] = {}
+    for sc in scans:
+        for sch in sc.schemas.values():
+            if sch.encoding != 'ros2msg':
+                raise BagError(f'{sc.path}: schema {sch.name} has encoding {sch.encoding!r}; '
+                               'only ros2msg is read')
+            by_name.setdefault(sch.name, sch)
+    key = tuple(sorted((n, sch.data) for n, sch in by_name.items()))
+    try:
+        return _cached_typestore(key)
+    except BagError as err:
+        raise BagError(f'{scans[0].path}: {err}') from None
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_typestore(schemas: tuple[tuple[str, bytes], ...]) -> Typestore:
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
-    store = get_typestore(Stores.EMPTY) if store is None else store
-    by_id = {}
-    for s in schemas:
-        if s.encoding != 'ros2msg':
-            raise BagError(f'{path}: schema {s.name} has encoding {s.encoding!r}; only '
-                           'ros2msg is read')
-        if s.name not in store.fielddefs:
-            try:
-                store.register(get_types_from_msg(s.data.decode('utf-8'), s.name))
-            except Exception as err:  # noqa: BLE001 - rosbags' parser raises many kinds
-                raise BagError(f'{path}: schema {s.name}: not a message definition '
-                               f'({type(err).__name__}: {str(err)[:200]})') from None
-        by_id[s.id] = s.name
+    store = get_typestore(Stores.EMPTY)
+    for name, data in schemas:
+        if name in store.fielddefs:
+            continue
+        try:
+            store.register(get_types_from_msg(data.decode('utf-8'), name))
+        except Exception as err:  # noqa: BLE001 - rosbags' parser raises many kinds
+            raise BagError(f'schema {name}: not a message definition '
+                           f'({type(err).__name__}: {str(err)[:200]})') from None
+    return store
+
+
+def _check_hashes(path: Path, store: Typestore, schemas: Mapping[int, Schema],
+                  channels: Iterable[Channel]) -> None:
+    """Every channel's ``topic_type_hash`` against its type's definition (the RIHS01 of
+    REP 2016)."""
     for ch in channels:
         digest = ch.metadata.get('topic_type_hash', '')
-        name = by_id.get(ch.schema_id)
+        sch = schemas.get(ch.schema_id)
+        name = sch.name if sch is not None else None
         if not digest or name not in store.fielddefs:
             continue
         try:
@@ -385,7 +410,6 @@ def _store_from_schemas(path: Path, schemas: Iterable[Schema], channels: Iterabl
         if mine != digest:
             raise HashMismatchError(f'{path}: {ch.topic}: type hash {digest} does not '
                                     f'match the definition of {name}')
-    return store
 
 
 # --- decoding ---------------------------------------------------------------------------------

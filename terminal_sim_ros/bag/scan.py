@@ -25,6 +25,8 @@ Every failure inside the file becomes a loss or a note; only an unreadable or fo
 
 from __future__ import annotations
 
+import copy
+import functools
 import mmap
 import os
 import struct
@@ -105,7 +107,8 @@ class FileScan:
         cut_offset: where the readable part ends (bytes), when cut.
         expected: messages per channel id the file's statistics (summary) announce.
         expected_end_ns: the statistics' last message time.
-        metadata: the last ``rosbag2`` metadata record.
+        metadata_text: the last ``rosbag2`` metadata record (YAML; :attr:`metadata`
+            parses it).
         chunks_read: chunks read whole.
         data_crc_bad: the data end record's CRC does not match the data section.
     """
@@ -122,9 +125,14 @@ class FileScan:
     cut_offset: int | None = None
     expected: dict[int, int] | None = None
     expected_end_ns: int | None = None
-    metadata: dict[str, Any] | None = None
+    metadata_text: str | None = None
     chunks_read: int = 0
     data_crc_bad: bool = False
+
+    @property
+    def metadata(self) -> dict[str, Any] | None:
+        """The last ``rosbag2`` metadata record, parsed (None if absent or not YAML)."""
+        return _parse_metadata(self.metadata_text)
 
     def topic(self, channel_id: int) -> str:
         ch = self.channels.get(channel_id)
@@ -390,15 +398,34 @@ def _next_chunk(buf: memoryview, data: bytes, pos: int, limit: int,
         return p
 
 
-def _metadata_record(s: _Stream) -> dict[str, Any] | None:
+YAML_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)   # libyaml's where it exists
+
+
+def load_yaml(text: str) -> Any:
+    """A YAML document, with the C loader where libyaml exists (a copy: the last few
+    documents read are kept, as a bag's metadata is read again when the bag is)."""
+    return copy.deepcopy(_load_yaml(text))
+
+
+@functools.lru_cache(maxsize=16)
+def _load_yaml(text: str) -> Any:
+    return yaml.load(text, Loader=YAML_LOADER)
+
+
+def _metadata_text(s: _Stream) -> str | None:
+    """The ``serialized_metadata`` of a ``rosbag2`` metadata record (else None)."""
     name = s.text()
     values = s.string_map()
-    if name != 'rosbag2':
+    return values.get('serialized_metadata', '') if name == 'rosbag2' else None
+
+
+def _parse_metadata(text: str | None) -> dict[str, Any] | None:
+    if not text:
         return None
     try:
-        doc = yaml.safe_load(values.get('serialized_metadata', '') or '')
+        doc = load_yaml(text)
     except yaml.YAMLError:
-        raise _Damaged('rosbag2 metadata record is not YAML') from None
+        return None
     return doc if isinstance(doc, dict) else None
 
 
@@ -444,6 +471,7 @@ def _walk(buf: memoryview, data: bytes, size: int, scan: FileScan,
     read_at: set[int] = set()
     lost: Loss | None = None                  # the last damaged chunk, for its indexes
     lost_counts: dict[int, int] = {}
+    meta_text: str | None = None
     pos = len(MCAP_MAGIC)
 
     def close_loss() -> None:
@@ -524,9 +552,9 @@ def _walk(buf: memoryview, data: bytes, size: int, scan: FileScan,
                     m = _chunk_records(bytes(buf[pos:end]))[2]
                     _take_messages(m, scan, data_channels, wanted)
                 elif op == OP_METADATA:
-                    md = _metadata_record(s)
+                    md = _metadata_text(s)
                     if md is not None:
-                        scan.metadata = md
+                        meta_text = md
                 elif op == OP_DATA_END:
                     scan.data_end = True
                     crc = s.u32() if len(body) >= 4 else 0
@@ -557,6 +585,7 @@ def _walk(buf: memoryview, data: bytes, size: int, scan: FileScan,
                                   f'unreadable: {err}')
         pos = end
     close_loss()
+    scan.metadata_text = meta_text
     for off, ix in indexed.items():        # indexed chunks the walk never reached
         if off not in read_at and not any(loss.offset == off for loss in scan.losses):
             scan.losses.append(Loss(off, ix.start_ns, ix.end_ns,
