@@ -438,7 +438,7 @@ def scan_file(path: Path, wanted: set[str] | None = None) -> FileScan:
 
     Raises:
         BagError: the file cannot be opened, is not MCAP (no magic), or holds nothing
-            readable (no schema or channel).
+            readable (no schema or channel, and no end: a whole file may hold no topic).
     """
     scan = FileScan(path)
     try:
@@ -452,7 +452,7 @@ def scan_file(path: Path, wanted: set[str] | None = None) -> FileScan:
         raise BagError(f'{path}: cannot read: {err.strerror}') from None
     buf = memoryview(data)
     _walk(buf, data, size, scan, wanted)
-    if not scan.schemas or not scan.channels:
+    if (not scan.schemas or not scan.channels) and not (scan.summary_ok or scan.data_end):
         why = '; '.join(loss.why for loss in scan.losses[:1]) or 'no schema or channel record'
         raise BagError(f'{path}: not an MCAP bag, or nothing complete in it ({why})')
     return scan

@@ -179,3 +179,9 @@ def test_cli_writes_a_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     # one message a control period (20 ms) over 1 s, both ends included
     assert len(data[T.ODOM]) == 51 and len(data[T.CLOCK]) == 51
     assert np.all(np.diff(data[T.CLOCK].log_time_ns) == 20_000_000)
+
+
+def test_a_closed_bag_without_topics_is_complete(tmp_path: Path) -> None:
+    BagWriter(tmp_path / 'none').close()
+    data = read_bag(tmp_path / 'none')
+    assert data.complete and data.topics == {}

@@ -120,7 +120,7 @@ def test_writer_killed_before_closing(tmp_path: Path) -> None:
     env['PYTHONPATH'] = os.pathsep.join(
         [str(Path(__file__).resolve().parents[2]), env.get('PYTHONPATH', '')])
     proc = subprocess.run([sys.executable, '-c', script], env=env, capture_output=True,
-                          timeout=120)
+                          timeout=600)
     assert proc.returncode == -9, proc.stderr.decode()
     assert not (path / 'metadata.yaml').exists()
     bag = read_bag(path)

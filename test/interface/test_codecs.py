@@ -203,5 +203,5 @@ def test_the_interface_imports_nothing_of_ros() -> None:
               '"rosidl", "builtin_interfaces") or m.split(".")[0].endswith("_msgs"))\n'
               'print(bad)\n')
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                         check=True, timeout=120)
+                         check=True, timeout=600)
     assert out.stdout.strip() == '[]', out.stdout

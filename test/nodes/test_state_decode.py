@@ -389,7 +389,7 @@ def test_state_decode_imports_no_rclpy() -> None:
             'bad = [m for m in sys.modules if m.split(".")[0] in ("rclpy", "rosidl_parser") '
             'or m.split(".")[0].endswith("_msgs")]; print(bad); sys.exit(1 if bad else 0)')
     done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=600)
     assert done.returncode == 0, done.stdout + done.stderr
 
 

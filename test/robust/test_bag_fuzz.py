@@ -48,7 +48,7 @@ from terminal_sim_ros.scenario import load_scenario
 
 SEED = 20261224
 MUTANTS = 2000
-HANG_S = 20.0
+HANG_S = 120.0
 """A mutant read longer than this is a hang (a clean read takes about 20 ms)."""
 CHUNK_BYTES = 4096
 

@@ -18,7 +18,7 @@ import pytest
 
 from terminal_sim_ros.nodes.common import prepare_environment
 
-from ros_graph_helpers import NodeProcess, wait_until  # noqa: F401 (re-exported)
+from ros_graph_helpers import HANG_S, NodeProcess, wait_until  # noqa: F401 (re-exported)
 
 
 def _loopback_only() -> bool:

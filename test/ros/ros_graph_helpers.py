@@ -13,6 +13,10 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+HANG_S = 600.0
+"""How long a test waits for what must happen: long enough for any load on the machine, so
+that it only bounds a hang (what must NOT happen is checked after short waits instead)."""
+
 
 class NodeProcess:
     """One node of ours as a separate process (``python -m terminal_sim_ros.nodes.<module>``)."""
@@ -33,7 +37,7 @@ class NodeProcess:
     def wait(self, timeout_s: float) -> int:
         return self.proc.wait(timeout=timeout_s)
 
-    def stop(self, sig: int = signal.SIGINT, timeout_s: float = 10.0) -> int:
+    def stop(self, sig: int = signal.SIGINT, timeout_s: float = 120.0) -> int:
         if self.proc.poll() is None:
             self.proc.send_signal(sig)
             try:

@@ -44,7 +44,7 @@ def workspace(tmp_path_factory: pytest.TempPathFactory) -> Path:
             shutil.copy2(p, src / name)
     env = dict(os.environ)
     res = subprocess.run([_colcon(), 'build', '--base-paths', 'src'], cwd=ws, env=env,
-                         capture_output=True, text=True, timeout=300)
+                         capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stdout + res.stderr
     return ws
 
@@ -70,7 +70,7 @@ def test_ament_index_finds_the_package_and_its_executables(workspace: Path) -> N
         'print(os.path.isfile(os.path.join(share, "launch", "landing.launch.py")))\n'
         'print(os.path.isfile(os.path.join(share, "config", "ros", "dynamics.yaml")))\n')
     res = subprocess.run([sys.executable, '-c', code], env=_env(workspace),
-                         capture_output=True, text=True, timeout=60)
+                         capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     prefix, share, exes, launch, params = res.stdout.strip().splitlines()
     assert Path(prefix) == workspace / 'install' / PACKAGE
@@ -86,7 +86,7 @@ def _ros2_run(ws: Path, exe: str, *args: str) -> subprocess.CompletedProcess[str
     path = ws / 'install' / PACKAGE / 'lib' / PACKAGE / exe
     assert os.access(path, os.X_OK), path
     return subprocess.run([str(path), *args], env=_env(ws), capture_output=True, text=True,
-                          timeout=120, cwd=ws)
+                          timeout=600, cwd=ws)
 
 
 def test_installed_cli_runs_from_the_install_space(workspace: Path) -> None:
@@ -101,7 +101,7 @@ def test_the_install_space_serves_code_and_data(workspace: Path) -> None:
             'from terminal_sim_ros.core.aircraft import config_dirs\n'
             'print(terminal_sim_ros.__file__); print(config_dirs()[0])\n')
     res = subprocess.run([sys.executable, '-c', code], env=_env(workspace),
-                         capture_output=True, text=True, timeout=60, cwd=workspace)
+                         capture_output=True, text=True, timeout=600, cwd=workspace)
     assert res.returncode == 0, res.stderr
     module, config = res.stdout.strip().splitlines()
     install = workspace / 'install' / PACKAGE

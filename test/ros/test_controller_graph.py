@@ -51,7 +51,7 @@ def _assert_same(a: Any, b: Any, where: str = 'summary') -> None:
 
 def _live(tmp_path: Path, scenario: str, controller: str = '') -> dict[str, Any]:
     report = launch(LaunchOptions(scenario=scenario, lockstep=True, controller=controller,
-                                  log_dir=tmp_path / 'logs', discovery_timeout_s=30.0))
+                                  log_dir=tmp_path / 'logs', discovery_timeout_s=300.0))
     logs = '\n'.join(f'--- {p.name}\n' + p.read_text(errors='replace')[-3000:]
                      for p in sorted((tmp_path / 'logs').glob('*.log')))
     assert report['exit_codes'].get('dynamics_node') == 0, logs

@@ -31,7 +31,7 @@ def test_rclpy_pub_sub_roundtrip() -> None:
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(node)
         import time
-        end = time.monotonic() + 5.0
+        end = time.monotonic() + 600.0      # bounds a hang only
         while not got and time.monotonic() < end:
             pub.publish(String(data='x'))
             ex.spin_once(timeout_sec=0.05)

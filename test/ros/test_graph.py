@@ -37,7 +37,7 @@ def offline() -> Any:
 def live(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     d = tmp_path_factory.mktemp('graph')
     report = launch(LaunchOptions(scenario=SCENARIO, record=d / 'bag', lockstep=True,
-                                  log_dir=d / 'logs', discovery_timeout_s=30.0))
+                                  log_dir=d / 'logs', discovery_timeout_s=300.0))
     logs = '\n'.join(f'--- {p.name}\n' + p.read_text(errors='replace')[-3000:]
                      for p in sorted((d / 'logs').glob('*.log')))
     assert report['exit_codes'].get('dynamics_node') == 0, logs
@@ -145,9 +145,9 @@ def test_replay_republishes_every_message_in_order(live: dict[str, Any],
     rec = NodeProcess('recorder_node', {'output': str(out), 'contract_scenario': SCENARIO,
                                         'stamp_source': 'header'})
     rep = NodeProcess('replay_node', {'bag': str(src), 'rate': 5.0, 'min_subscribers': 1,
-                                      'discovery_timeout_s': 30.0})
+                                      'discovery_timeout_s': 300.0})
     try:
-        assert rep.wait(180.0) == 0, rep.output()
+        assert rep.wait(600.0) == 0, rep.output()
     finally:
         rep.stop()
         import time

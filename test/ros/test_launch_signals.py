@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from ros_graph_helpers import wait_until
+from ros_graph_helpers import HANG_S, wait_until
 
 
 def _processes_mentioning(text: str) -> list[int]:
@@ -36,22 +36,22 @@ def test_sigint_stops_the_graph_and_closes_the_bag(tmp_path: Path) -> None:
     try:
         mcap = bag / 'flight_0.mcap'
         # recording under way: chunks reach the file
-        assert wait_until(lambda: mcap.exists() and mcap.stat().st_size > 20_000, 90.0), \
+        assert wait_until(lambda: mcap.exists() and mcap.stat().st_size > 20_000, HANG_S), \
             '\n'.join(p.read_text(errors='replace')[-2000:] for p in logs.glob('*.log'))
         # the launcher, the recorder (its output) and the dynamics node (its summary file)
         assert len(_processes_mentioning(str(tmp_path))) >= 3
         launcher.send_signal(signal.SIGINT)
-        out, _ = launcher.communicate(timeout=60)
+        out, _ = launcher.communicate(timeout=HANG_S)
     finally:
         if launcher.poll() is None:
             launcher.send_signal(signal.SIGINT)
             try:
-                launcher.wait(timeout=30)
+                launcher.wait(timeout=60)
             except subprocess.TimeoutExpired:
                 launcher.kill()
     assert launcher.returncode == 130, out.decode(errors='replace')
-    time.sleep(0.2)
-    assert _processes_mentioning(str(tmp_path)) == []
+    assert wait_until(lambda: _processes_mentioning(str(tmp_path)) == [], HANG_S), \
+        _processes_mentioning(str(tmp_path))
     assert (bag / 'metadata.yaml').is_file()
     from terminal_sim_ros.bag.reader import read_bag, topic_counts
     counts = topic_counts(read_bag(bag))
@@ -65,10 +65,10 @@ def test_nodes_stop_when_the_launcher_is_killed(tmp_path: Path) -> None:
         [sys.executable, '-m', 'terminal_sim_ros.cli', 'launch', 'crosswind_8mps',
          '--log-dir', str(logs)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        assert wait_until(lambda: len(_processes_mentioning(str(tmp_path))) >= 2, 60.0)
+        assert wait_until(lambda: len(_processes_mentioning(str(tmp_path))) >= 2, HANG_S)
         time.sleep(1.0)
     finally:
         launcher.kill()
         launcher.wait()
-    assert wait_until(lambda: _processes_mentioning(str(tmp_path)) == [], 20.0), \
+    assert wait_until(lambda: _processes_mentioning(str(tmp_path)) == [], HANG_S), \
         _processes_mentioning(str(tmp_path))

@@ -27,6 +27,8 @@ from terminal_sim_ros.bag.offline import BagInfo, write_run_bag
 from terminal_sim_ros.bag.reader import read_bag, read_raw_messages
 from terminal_sim_ros.interface import topics as T
 
+from ros_graph_helpers import HANG_S
+
 SCENARIO = 'crosswind_8mps'
 PERIOD_NS = 20_000_000            # the scenario's control period: one message per topic
 NOT_RECORDED = "[/rosout, /parameter_events, /diagnostics]"
@@ -106,7 +108,7 @@ def test_replayed_bag_records_the_same_messages(source: BagInfo, tmp_path: Path,
     rec = recorder(start, out, contract_scenario=SCENARIO, exclude_topics=NOT_RECORDED)
     wall_start_ns = time.time_ns()
     player = replay(start, source.path, rate=5.0, min_subscribers=1)
-    assert player.wait(40.0) == 0, player.output()
+    assert player.wait(HANG_S) == 0, player.output()
     wall_end_ns = time.time_ns()
     assert f'played {source.message_count} messages' in player.output()
     assert rec.stop(signal.SIGTERM) == 0, rec.output()
@@ -156,9 +158,9 @@ def test_killed_recorder_leaves_its_complete_chunks(source: BagInfo, tmp_path: P
     replay(start, source.path, rate=1.0, min_subscribers=1)
     mcap = out / 'killed_0.mcap'
     # some 27 messages per 4 KiB chunk, ~2 KiB on disk: 80 kB is a third of the run
-    assert ros.wait_until(lambda: mcap.exists() and mcap.stat().st_size > 80_000, 30.0)
+    assert ros.wait_until(lambda: mcap.exists() and mcap.stat().st_size > 80_000, HANG_S)
     rec.proc.send_signal(signal.SIGKILL)
-    assert rec.wait(5.0) == -signal.SIGKILL
+    assert rec.wait(HANG_S) == -signal.SIGKILL
     assert not (out / 'metadata.yaml').exists()
 
     bag = read_bag(out)
@@ -175,7 +177,7 @@ def test_killed_recorder_leaves_its_complete_chunks(source: BagInfo, tmp_path: P
 
     # the cut-off bag plays: as fast as possible, every salvaged message
     player = replay(start, out, rate=0.0)
-    assert player.wait(20.0) == 0
+    assert player.wait(HANG_S) == 0
     text = player.output()
     assert f'played {n} messages' in text and 'cut off' in text
 
@@ -189,7 +191,7 @@ def test_sigint_closes_the_bag(source: BagInfo, tmp_path: Path,
            topics='[/clock, /aircraft/odom, /gear/struts]')
     mcap = out / 'interrupted_0.mcap'
     # recording has begun once chunks reach the file; then SIGINT in mid-run
-    assert ros.wait_until(lambda: mcap.exists() and mcap.stat().st_size > 5_000, 20.0)
+    assert ros.wait_until(lambda: mcap.exists() and mcap.stat().st_size > 5_000, HANG_S)
     time.sleep(1.0)
     assert rec.stop(signal.SIGINT) == 0
     text = rec.output()
@@ -247,14 +249,14 @@ def test_bad_parameters_give_one_line_errors(source: BagInfo, tmp_path: Path,
             'bad_name': 'not a valid topic name', 'no_bag': 'no such bag',
             'not_in_bag': 'parameter topics', 'bad_rate': 'parameter rate'}
     for key, proc in cases.items():
-        assert proc.wait(20.0) == 2, key
+        assert proc.wait(HANG_S) == 2, key
         lines = proc.output().strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith('error: '), (key, lines)
         assert want[key] in lines[0], (key, lines)
     assert sorted(p.name for p in existing.iterdir()) == ['keep.txt']
     assert not (tmp_path / 'a').exists()
 
-    assert unseen.wait(20.0) == 0
+    assert unseen.wait(HANG_S) == 0
     text = unseen.output()
     assert 'topics not seen' in text and '/no/such/topic' in text
     assert read_bag(tmp_path / 'unseen').complete

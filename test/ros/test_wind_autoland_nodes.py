@@ -35,7 +35,7 @@ from terminal_sim_ros.nodes.common import qos_profile
 from terminal_sim_ros.runner import RunResult, make_simulation, run_scenario
 from terminal_sim_ros.scenario import load_scenario
 
-from ros_graph_helpers import NodeProcess, wait_until
+from ros_graph_helpers import HANG_S, NodeProcess, wait_until
 
 SCENARIO = 'crosswind_8mps'
 PERIODS = 150                    # 3 s at the 50 Hz control rate
@@ -162,13 +162,13 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
             subs = all(p.get_subscription_count() >= (2 if t in (T.ODOM, T.AIRSPEED) else 1)
                        for t, p in dyn.pubs.items())
             return subs and all(dyn.node.count_publishers(t) >= 1 for t in dyn.answers)
-        assert dyn.spin_until(matched, 30.0), [n.module for n in nodes if n.proc.poll()]
+        assert dyn.spin_until(matched, HANG_S), [n.module for n in nodes if n.proc.poll()]
 
         round_trip_s = []
         for k in range(PERIODS):
             t0 = time.perf_counter()
             dyn.publish_set(raw, k)
-            assert dyn.spin_until(lambda k=k: dyn.answered(stamps[k]), 10.0 if k == 0 else 3.0), \
+            assert dyn.spin_until(lambda k=k: dyn.answered(stamps[k]), HANG_S), \
                 f'no answer for period {k}: {[sorted(a)[-1:] for a in dyn.answers.values()]}'
             round_trip_s.append(time.perf_counter() - t0)
         for k in range(PERIODS):
@@ -180,7 +180,7 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
         assert all(tuple(c.name) == L.ACTUATOR_NAMES and c.header.frame_id == '' for c in cmds)
         diff = np.abs(np.array([c.position for c in cmds]) - cmd_rec[:PERIODS])
         assert diff.max() < 1e-12, diff.max(axis=1)
-        assert dyn.spin_until(lambda: dyn.modes == ['approach'], 3.0), dyn.modes
+        assert dyn.spin_until(lambda: dyn.modes == ['approach'], HANG_S), dyn.modes
 
         # a NaN in the odometry: rejected and counted, the set stays incomplete, no answer
         from nav_msgs.msg import Odometry
@@ -192,7 +192,7 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
                                   or stamps[PERIODS] in dyn.answers[T.COMMAND], 1.0)
         dyn.publish_set(raw, 5)                          # stale: older than the last answer
         dyn.publish_set(raw, PERIODS + 1)                # the next state is answered
-        assert dyn.spin_until(lambda: dyn.answered(stamps[PERIODS + 1]), 3.0)
+        assert dyn.spin_until(lambda: dyn.answered(stamps[PERIODS + 1]), HANG_S)
         for name in ('wind_node', 'autoland_node'):
             def counted(name: str = name) -> bool:
                 return (dyn.counter(name, 'rejected_inputs') >= 1
@@ -200,7 +200,7 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
                         and dyn.counter(name, 'incomplete_sets_dropped') >= 1
                         and dyn.counter(name, 'stale_dropped') >= 1
                         and dyn.counter(name, 'answered') == PERIODS + 1)
-            assert dyn.spin_until(counted, 3.0), (name, dyn.status.get(name))
+            assert dyn.spin_until(counted, HANG_S), (name, dyn.status.get(name))
             assert float(dyn.status[name]['compute_p50_us']) > 0.0
         assert dyn.status['autoland_node']['mode'] == 'approach'
 
@@ -209,7 +209,7 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
         for a in dyn.answers.values():
             a.clear()
         dyn.publish_set(raw, 0)
-        assert dyn.spin_until(lambda: dyn.answered(stamps[0]), 3.0)
+        assert dyn.spin_until(lambda: dyn.answered(stamps[0]), HANG_S)
         assert {t: a[stamps[0]] for t, a in dyn.answers.items()} == first
         assert all(n.proc.poll() is None for n in nodes), 'a node died on bad input'
         p50 = float(np.median(round_trip_s)) * 1e3
@@ -222,7 +222,7 @@ def test_wind_and_autoland_answer_the_offline_states(nodes: list[NodeProcess]) -
         dyn.close()
     for n in nodes:
         assert n.stop() == 0, f'{n.module} exit code'
-    assert wait_until(lambda: all(n.proc.poll() is not None for n in nodes), 1.0)
+    assert wait_until(lambda: all(n.proc.poll() is not None for n in nodes), HANG_S)
 
 
 def test_external_autopilot_example_answers_each_state_with_its_stamp() -> None:
@@ -258,4 +258,4 @@ def test_external_autopilot_example_answers_each_state_with_its_stamp() -> None:
     finally:
         dyn.close()
         proc.send_signal(2)
-        assert proc.wait(timeout=10) == 0, proc.stdout.read() if proc.stdout else ''
+        assert proc.wait(timeout=HANG_S) == 0, proc.stdout.read() if proc.stdout else ''

@@ -35,10 +35,10 @@ def _stop(procs: list[subprocess.Popen[bytes]]) -> None:
             proc.terminate()
     for proc in reversed(procs):
         try:
-            proc.wait(timeout=15)
+            proc.wait(timeout=60)
         except subprocess.TimeoutExpired:
             proc.kill()
-            proc.wait(timeout=5)
+            proc.wait(timeout=60)
 
 
 @pytest.fixture
@@ -54,7 +54,7 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
             [str(DASK), 'scheduler', '--host', '127.0.0.1', '--port', '0',
              '--no-dashboard', '--scheduler-file', str(sched_file)],
             stdout=logs[0], stderr=subprocess.STDOUT, cwd=tmp_path))
-        deadline = time.monotonic() + 60.0
+        deadline = time.monotonic() + 600.0     # bounds a hang only
         while not sched_file.is_file() or not sched_file.read_text().strip():
             if procs[0].poll() is not None or time.monotonic() > deadline:
                 pytest.fail('dask scheduler did not start: '
@@ -67,8 +67,8 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
              '--host', '127.0.0.1', '--no-dashboard', '--death-timeout', '60'],
             stdout=logs[1], stderr=subprocess.STDOUT, cwd=tmp_path))
         from distributed import Client
-        with Client(address, timeout='30s') as client:
-            client.wait_for_workers(1, timeout=60)
+        with Client(address, timeout='600s') as client:
+            client.wait_for_workers(1, timeout=600)
         yield address
     finally:
         _stop(procs)
