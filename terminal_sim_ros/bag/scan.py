@@ -308,9 +308,7 @@ def _summary(buf: memoryview, size: int, scan: FileScan
         return None
     start = int.from_bytes(buf[f + 9:f + 17], 'little')
     crc = int.from_bytes(buf[f + 25:f + 29], 'little')
-    if start == 0:
-        return (f, [])                     # a file with no summary section at all
-    if not len(MCAP_MAGIC) < start <= f:
+    if not len(MCAP_MAGIC) < start <= f:   # 0: a file written without a summary section
         return None
     if crc and zlib.crc32(buf[start:f + 25]) != crc:
         scan.notes.append(f'{scan.path}: summary CRC mismatch: summary not used')
@@ -590,7 +588,7 @@ def _walk(buf: memoryview, data: bytes, size: int, scan: FileScan,
         if off not in read_at and not any(loss.offset == off for loss in scan.losses):
             scan.losses.append(Loss(off, ix.start_ns, ix.end_ns,
                                     _lost_counts(buf, limit, scan, ix),
-                                    f'chunk at byte {off}: not reached'))
+                                    f'chunk at byte {off}: its record header is garbled'))
     if found is None:
         scan.schemas, scan.channels = data_schemas, data_channels
     else:
