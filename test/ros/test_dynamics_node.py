@@ -47,6 +47,11 @@ EXIT_ACK_TIMEOUT_S = 0.5             # the tests read every final status before 
 PERIOD_NS = 20_000_000
 NAMES = list(L.ACTUATOR_NAMES)
 
+def _refuse(name: str) -> Any:
+    """A ``parse_constant`` that refuses NaN and Infinity (not JSON, RFC 8259)."""
+    raise ValueError(f'not JSON: {name}')
+
+
 
 def test_params_file_lists_every_parameter_with_its_default() -> None:
     import yaml
@@ -282,7 +287,7 @@ def test_lockstep_equals_offline_and_bad_commands_change_nothing(
         # statuses often enough that some fall inside the (fast) run
         _run_to_end(nodes, peer, lockstep(duration_s=duration_s, command_stale_s=0.05,
                                           summary_file=str(out), diagnostics_period_s=0.02))
-        summaries[name] = json.loads(out.read_text())
+        summaries[name] = json.loads(out.read_text(), parse_constant=_refuse)  # valid JSON
         odoms[name] = [raw for _, raw, _ in peer.odom]
         finals[name] = peer.last_status()
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -53,6 +54,12 @@ pilot:
   decrab_height_m: {{dist: uniform, low: 0.9, high: 1.5}}
 """
 INPUTS = list(INPUT_COLUMNS)
+
+
+def _refuse(name: str) -> Any:
+    """A ``parse_constant`` that refuses NaN and Infinity (not JSON, RFC 8259)."""
+    raise ValueError(f'not JSON: {name}')
+
 
 
 def _spec(tmp_path: Path, samples: int = 12, seed: int = 7, extra: str = '') -> Path:
@@ -125,7 +132,8 @@ def test_a_rerun_reuses_rows_only_with_the_same_inputs(
 def test_probability_and_wilson_interval_match_an_independent_computation(
         mc_run: tuple[Path, MonteCarloSpec, pd.DataFrame]) -> None:
     tmp, spec, table = mc_run
-    summary = json.loads((tmp / 'out' / 'summary.json').read_text())
+    summary = json.loads((tmp / 'out' / 'summary.json').read_text(),
+                         parse_constant=_refuse)
     assert summary == summarize(spec, table)
     clearance = table['min_wingtip_clearance_m'].to_numpy()
     n, k = len(clearance), int(np.sum(clearance < 1.0))
@@ -200,4 +208,5 @@ def test_cli_prints_the_probability_and_writes_the_summary(
     out = capsys.readouterr().out
     assert 'P(min wingtip clearance < 1 m) = ' in out and '(Wilson score)' in out
     assert '0 failed, 0 not stopped' in out
-    assert json.loads((tmp_path / 'o' / 'summary.json').read_text())['cases'] == 2
+    assert json.loads((tmp_path / 'o' / 'summary.json').read_text(),
+                      parse_constant=_refuse)['cases'] == 2
