@@ -11,7 +11,7 @@ NODES = ('dynamics_node', 'wind_node', 'autoland_node', 'controller_node', 'reco
 
 # every third-party module the package imports, by distribution (test/test_packaging.py
 # checks this against the imports and against requirements.txt); pyarrow is pandas' Parquet
-# engine for the sweep tables, zstandard mcap's codec for the bags' zstd chunks
+# engine for the sweep tables
 INSTALL_REQUIRES = [
     'numpy>=1.26',
     'numba>=0.60',

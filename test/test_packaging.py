@@ -35,7 +35,6 @@ DISTRIBUTION = {'yaml': 'pyyaml'}
 # declared distributions that no module imports by name, and why they are needed
 NOT_IMPORTED = {
     'pyarrow': "pandas' Parquet engine: the sweep tables are read and written as Parquet",
-    'zstandard': "mcap's codec for the zstd-compressed chunks the bag writer produces",
 }
 
 

@@ -227,16 +227,8 @@ def _decompress(compression: str, data: bytes, size: int) -> bytes:
             return bytes(zstandard.ZstdDecompressor().decompress(data, max_output_size=size))
         except zstandard.ZstdError as err:
             raise _Damaged(f'zstd: {err}') from None
-    if compression == 'lz4':
-        try:
-            import lz4.frame  # type: ignore[import-untyped]
-        except ImportError:
-            raise _Damaged('lz4 chunk and no lz4 module') from None
-        try:
-            return bytes(lz4.frame.decompress(data))
-        except Exception as err:  # noqa: BLE001 - lz4 raises RuntimeError and others
-            raise _Damaged(f'lz4: {err}') from None
-    raise _Damaged(f'unknown chunk compression {compression[:20]!r}')
+    # rosbag2 writes zstd or no compression; lz4 (allowed by MCAP) is not read
+    raise _Damaged(f'chunk compression {compression[:20]!r} is not read (zstd or none)')
 
 
 @dataclass(frozen=True)
