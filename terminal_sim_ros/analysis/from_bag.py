@@ -99,7 +99,7 @@ def analyze_bag(path: str | os.PathLike[str], namespace: str = '') -> BagAnalysi
     """
     from terminal_sim_ros.analysis.metrics import airplane_in
     bag = read_bag(path)
-    if namespace or T.ODOM not in bag.topics:
+    if namespace:
         bag = airplane_in(bag, namespace)
     check_contract(bag)
     missing = list(bag.missing)
