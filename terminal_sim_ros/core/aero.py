@@ -161,7 +161,7 @@ def pack_aero_arrays(meta: IArr, bp: FArr, vals: FArr, tabax: IArr, axmeta: IArr
     o_terms = o_axmeta + AXMETA_WIDTH * n_axes
     o_order = o_terms + L.TERM_WIDTH * n_terms
     o_by_slot = o_order + n_terms
-    ai = np.zeros(o_by_slot + 2 * n_terms, dtype=np.int64)
+    ai = np.zeros(o_by_slot + L.BY_SLOT_WIDTH * n_terms, dtype=np.int64)
     ai[L.AI_N_TERMS] = n_terms
     ai[L.AI_N_AXES] = n_axes
     ai[L.AI_META] = o_meta
@@ -174,21 +174,21 @@ def pack_aero_arrays(meta: IArr, bp: FArr, vals: FArr, tabax: IArr, axmeta: IArr
     # table metadata and distinct axes with their offsets into af
     meta = meta.copy()
     for t in range(n_tables):
-        for k in range(int(meta[t, 0])):
-            meta[t, 1 + MAX_DIMS + k] += o_bp
-        meta[t, 1 + 3 * MAX_DIMS] += o_vals
+        for k in range(int(meta[t, L.TM_N_DIMS])):
+            meta[t, L.TM_BP_OFFSETS + k] += o_bp
+        meta[t, L.TM_VALUES] += o_vals
     axmeta = axmeta.copy()
-    axmeta[:, 1] += o_bp
+    axmeta[:, L.AX_BP_OFFSET] += o_bp
     ai[o_meta:o_axmeta] = meta.ravel()
     ai[o_axmeta:o_terms] = axmeta.ravel()
     for t in range(n_terms):
         r = o_terms + L.TERM_WIDTH * t
-        nd = int(meta[t, 0])
+        nd = int(meta[t, L.TM_N_DIMS])
         ai[r + L.TR_N_DIMS] = nd
-        ai[r + L.TR_VALUES] = meta[t, 1 + 3 * MAX_DIMS]
+        ai[r + L.TR_VALUES] = meta[t, L.TM_VALUES]
         for k in range(MAX_DIMS):
             a = int(tabax[t, k]) if k < nd else 0
-            n = int(axmeta[a, 2]) if k < nd else 1
+            n = int(axmeta[a, L.AX_LENGTH]) if k < nd else 1
             ai[r + L.TR_AXES + k] = a
             ai[r + L.TR_LENGTHS + k] = n
             ai[r + L.TR_STEPS + k] = 1 if n > 1 else 0
@@ -200,7 +200,7 @@ def pack_aero_arrays(meta: IArr, bp: FArr, vals: FArr, tabax: IArr, axmeta: IArr
             ai[r + L.TR_MULTIPLIER] = term_mult[t]
     # terms by their count of axes, and within it by their axes, so that a run of terms on
     # the same axes shares the located offset and weights (TR_SAME_AXES)
-    dims = [int(meta[t, 0]) for t in range(n_terms)]
+    dims = [int(meta[t, L.TM_N_DIMS]) for t in range(n_terms)]
     axes_of = [tuple(int(tabax[t, k]) for k in range(dims[t])) for t in range(n_terms)]
     order = sorted(range(n_terms), key=lambda t: (dims[t], axes_of[t], t))
     ai[o_order:o_by_slot] = order
@@ -214,9 +214,9 @@ def pack_aero_arrays(meta: IArr, bp: FArr, vals: FArr, tabax: IArr, axmeta: IArr
         for t in range(n_terms):
             r = o_terms + L.TERM_WIDTH * t
             if ai[r + L.TR_SLOT] == slot:
-                ai[k] = t
-                ai[k + 1] = ai[r + L.TR_MULTIPLIER]
-                k += 2
+                ai[k + L.BS_TERM] = t
+                ai[k + L.BS_MULTIPLIER] = ai[r + L.TR_MULTIPLIER]
+                k += L.BY_SLOT_WIDTH
                 ai[L.AI_N_BY_SLOT + slot] += 1
     return af, ai
 

@@ -409,10 +409,16 @@ def pack_params(ac: Aircraft, opt: ModelOptions) -> npt.NDArray[np.float64]:
     for k, key in enumerate(_ACTUATED):
         a = ac.actuators[key]
         o = L.P_ACT0 + L.NP_ACT * k
-        p[o:o + 4] = (a.min_value, a.max_value, a.rate_per_s, a.time_constant_s)
+        p[o + L.AP_MIN] = a.min_value
+        p[o + L.AP_MAX] = a.max_value
+        p[o + L.AP_RATE_PER_S] = a.rate_per_s
+        p[o + L.AP_TIME_CONSTANT_S] = a.time_constant_s
     for k in (L.A_BRAKE_LEFT, L.A_BRAKE_RIGHT):
         o = L.P_ACT0 + L.NP_ACT * k
-        p[o:o + 4] = (0.0, 1.0, 10.0, ac.brake_time_constant_s)
+        p[o + L.AP_MIN] = 0.0
+        p[o + L.AP_MAX] = 1.0
+        p[o + L.AP_RATE_PER_S] = 10.0
+        p[o + L.AP_TIME_CONSTANT_S] = ac.brake_time_constant_s
     p[L.P_BRAKE_TAU_S] = ac.brake_time_constant_s
     p[L.P_V_MIN_MPS] = opt.regularising_speed_mps
     p[L.P_STOP_SPEED_MPS] = opt.stop_speed_mps
@@ -448,7 +454,7 @@ def pack_params(ac: Aircraft, opt: ModelOptions) -> npt.NDArray[np.float64]:
     base = L.P_LEG0 + L.NP_LEG * n_legs
     for j, pt in enumerate(ac.points):
         o = base + L.NP_POINT * j
-        p[o:o + 3] = pt.point_m
+        p[o + L.SP_POINT_M:o + L.SP_POINT_M + 3] = pt.point_m
         p[o + L.SP_STIFFNESS] = pt.stiffness_n_per_m
         p[o + L.SP_DAMPING] = pt.damping_n_s_per_m
         p[o + L.SP_MU] = pt.mu

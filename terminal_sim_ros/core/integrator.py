@@ -37,8 +37,9 @@ from terminal_sim_ros.core.model import derivatives, friction_caps
 Arr = npt.NDArray[np.float64]
 IArr = npt.NDArray[np.int64]
 
-N_PEAK_LEG = 4     # per leg: max vertical force, max |lateral|, max |longitudinal|, max stroke
-N_PEAK_POINT = 1   # per point: min clearance
+# peaks per leg and per point (PK_* in core/layout.py)
+N_PEAK_LEG = L.N_PEAK_LEG
+N_PEAK_POINT = L.N_PEAK_POINT
 
 
 @njit(**HOT_PATH)
@@ -46,10 +47,10 @@ def advance_actuators(act: Arr, cmd: Arr, p: Arr, dt: float) -> None:
     """Move each actuator toward its (limited) command: exact first-order lag, rate-limited."""
     for k in range(L.N_ACT):
         o = L.P_ACT0 + L.NP_ACT * k
-        lo = p[o]
-        hi = p[o + 1]
-        rate = p[o + 2]
-        tau = p[o + 3]
+        lo = p[o + L.AP_MIN]
+        hi = p[o + L.AP_MAX]
+        rate = p[o + L.AP_RATE_PER_S]
+        tau = p[o + L.AP_TIME_CONSTANT_S]
         c = cmd[k]
         if c != c:          # NaN never reaches the physics: hold
             c = act[k]
@@ -81,8 +82,8 @@ def event_values(x: Arr, p: Arr, out: Arr) -> float:
     """
     n_legs = int(p[L.P_N_LEGS])
     n_points = int(p[L.P_N_POINTS])
-    phi = x[6]
-    theta = x[7]
+    phi = x[L.X_PHI_RAD]
+    theta = x[L.X_THETA_RAD]
     cph, sph = math.cos(phi), math.sin(phi)
     cth, sth = math.cos(theta), math.sin(theta)
     m02 = -sth
@@ -94,7 +95,7 @@ def event_values(x: Arr, p: Arr, out: Arr) -> float:
     all_down = n_legs > 0
     for i in range(n_legs):
         o = L.P_LEG0 + L.NP_LEG * i
-        s = x[L.X_LEG0 + L.NX_LEG * i]
+        s = x[L.X_LEG0 + L.NX_LEG * i + L.XL_STROKE_M]
         if s < 0.0:
             s = 0.0
         rax = p[o + L.LP_ATTACH_M] - cgx
@@ -104,20 +105,20 @@ def event_values(x: Arr, p: Arr, out: Arr) -> float:
                    + m22 * p[o + L.LP_AXIS + 2])
         if c_axis < 0.05:
             c_axis = 0.05
-        out[i] = x[2] + m02 * rax + m12 * ray + m22 * raz - s * c_axis
+        out[i] = x[L.X_Z_RWY_M] + m02 * rax + m12 * ray + m22 * raz - s * c_axis
         if out[i] <= 0.0:
             all_down = False
     base = L.P_LEG0 + L.NP_LEG * n_legs
     for j in range(n_points):
         o = base + L.NP_POINT * j
-        out[n_legs + j] = x[2] + m02 * (p[o] - cgx) + m12 * (p[o + 1] - cgy) \
-            + m22 * (p[o + 2] - cgz)
+        out[n_legs + j] = x[L.X_Z_RWY_M] + m02 * (p[o + L.SP_POINT_M] - cgx) \
+            + m12 * (p[o + L.SP_POINT_M + 1] - cgy) + m22 * (p[o + L.SP_POINT_M + 2] - cgz)
     if all_down:
         # horizontal ground speed from body velocity (psi does not matter for the norm)
-        u = x[3]
-        v = x[4]
-        w = x[5]
-        cps, sps = math.cos(x[8]), math.sin(x[8])
+        u = x[L.X_U_MPS]
+        v = x[L.X_V_MPS]
+        w = x[L.X_W_MPS]
+        cps, sps = math.cos(x[L.X_PSI_RAD]), math.sin(x[L.X_PSI_RAD])
         m00 = cth * cps
         m01 = cth * sps
         m10 = sph * sth * cps - cph * sps
@@ -129,7 +130,7 @@ def event_values(x: Arr, p: Arr, out: Arr) -> float:
         out[n_legs + n_points] = math.sqrt(vx * vx + vy * vy) - p[L.P_STOP_SPEED_MPS]
     else:
         out[n_legs + n_points] = 1.0
-    vz = -sth * x[3] + sph * cth * x[4] + cph * cth * x[5]
+    vz = -sth * x[L.X_U_MPS] + sph * cth * x[L.X_V_MPS] + cph * cth * x[L.X_W_MPS]
     return vz
 
 
@@ -138,12 +139,12 @@ def _post_step(x: Arr, p: Arr) -> None:
     """Keep the strokes inside the end stops."""
     n_legs = int(p[L.P_N_LEGS])
     for i in range(n_legs):
-        xi = L.X_LEG0 + L.NX_LEG * i
+        xs = L.X_LEG0 + L.NX_LEG * i + L.XL_STROKE_M
         stroke = p[L.P_LEG0 + L.NP_LEG * i + L.LP_STROKE_M]
-        if x[xi] < 0.0:
-            x[xi] = 0.0
-        elif x[xi] > stroke:
-            x[xi] = stroke
+        if x[xs] < 0.0:
+            x[xs] = 0.0
+        elif x[xs] > stroke:
+            x[xs] = stroke
 
 
 @njit(**HOT_PATH)
@@ -155,16 +156,16 @@ def _project_friction(x: Arr, act: Arr, p: Arr) -> None:
         o = L.P_LEG0 + L.NP_LEG * i
         xi = L.X_LEG0 + L.NX_LEG * i
         cap_x, cap_y = friction_caps(p, o, act)
-        mux = p[o + L.LP_LONG_STIFFNESS] * x[xi + 1] / p[o + L.LP_RELAX_X_M]
-        muy = p[o + L.LP_CORNERING] * x[xi + 2] / p[o + L.LP_RELAX_Y_M]
+        mux = p[o + L.LP_LONG_STIFFNESS] * x[xi + L.XL_TIRE_X_M] / p[o + L.LP_RELAX_X_M]
+        muy = p[o + L.LP_CORNERING] * x[xi + L.XL_TIRE_Y_M] / p[o + L.LP_RELAX_Y_M]
         if abs(mux) > cap_x:
-            x[xi + 1] *= cap_x / abs(mux)
+            x[xi + L.XL_TIRE_X_M] *= cap_x / abs(mux)
             mux = cap_x if mux > 0.0 else -cap_x
         ell = (mux / cap_y) ** 2 + (muy / cap_y) ** 2
         if ell > 1.0:
             sc = 1.0 / math.sqrt(ell)
-            x[xi + 1] *= sc
-            x[xi + 2] *= sc
+            x[xi + L.XL_TIRE_X_M] *= sc
+            x[xi + L.XL_TIRE_Y_M] *= sc
 
 
 @njit(**HOT_PATH)
@@ -199,20 +200,21 @@ def _update_peaks(y: Arr, p: Arr, peaks: Arr) -> None:
     n_points = int(p[L.P_N_POINTS])
     for i in range(n_legs):
         yo = L.Y_LEG0 + L.NY_LEG * i
-        o = N_PEAK_LEG * i
-        if y[yo + L.YL_FORCE_VERTICAL_N] > peaks[o]:
-            peaks[o] = y[yo + L.YL_FORCE_VERTICAL_N]
-        if abs(y[yo + L.YL_FORCE_LAT_N]) > peaks[o + 1]:
-            peaks[o + 1] = abs(y[yo + L.YL_FORCE_LAT_N])
-        if abs(y[yo + L.YL_FORCE_LONG_N]) > peaks[o + 2]:
-            peaks[o + 2] = abs(y[yo + L.YL_FORCE_LONG_N])
-        if y[yo + L.YL_STROKE_M] > peaks[o + 3]:
-            peaks[o + 3] = y[yo + L.YL_STROKE_M]
-    base = N_PEAK_LEG * n_legs
+        o = L.N_PEAK_LEG * i
+        if y[yo + L.YL_FORCE_VERTICAL_N] > peaks[o + L.PK_FORCE_VERTICAL_N]:
+            peaks[o + L.PK_FORCE_VERTICAL_N] = y[yo + L.YL_FORCE_VERTICAL_N]
+        if abs(y[yo + L.YL_FORCE_LAT_N]) > peaks[o + L.PK_FORCE_LAT_N]:
+            peaks[o + L.PK_FORCE_LAT_N] = abs(y[yo + L.YL_FORCE_LAT_N])
+        if abs(y[yo + L.YL_FORCE_LONG_N]) > peaks[o + L.PK_FORCE_LONG_N]:
+            peaks[o + L.PK_FORCE_LONG_N] = abs(y[yo + L.YL_FORCE_LONG_N])
+        if y[yo + L.YL_STROKE_M] > peaks[o + L.PK_STROKE_M]:
+            peaks[o + L.PK_STROKE_M] = y[yo + L.YL_STROKE_M]
+    base = L.N_PEAK_LEG * n_legs
     for j in range(n_points):
         yo = L.Y_LEG0 + L.NY_LEG * n_legs + L.NY_POINT * j
-        if y[yo + L.YP_CLEARANCE_M] < peaks[base + j]:
-            peaks[base + j] = y[yo + L.YP_CLEARANCE_M]
+        o = base + L.N_PEAK_POINT * j
+        if y[yo + L.YP_CLEARANCE_M] < peaks[o + L.PK_CLEARANCE_M]:
+            peaks[o + L.PK_CLEARANCE_M] = y[yo + L.YP_CLEARANCE_M]
 
 
 @njit(**HOT_PATH)
@@ -351,10 +353,10 @@ def step(x: Arr, act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, t: floa
                     if e0[k] > 0.0 >= e1[k]:
                         kind = L.EV_STOP
                 if kind != 0 and n_events < max_events:
-                    events[n_events, 0] = t_event
-                    events[n_events, 1] = kind
-                    events[n_events, 2] = index
-                    events[n_events, 3] = e1[k]
+                    events[n_events, L.ER_TIME_S] = t_event
+                    events[n_events, L.ER_KIND] = kind
+                    events[n_events, L.ER_INDEX] = index
+                    events[n_events, L.ER_VALUE] = e1[k]
                     n_events += 1
             for i in range(n):
                 x[i] = xb[i]

@@ -33,7 +33,6 @@ import numpy.typing as npt
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aircraft import ModelOptions
-from terminal_sim_ros.core.integrator import N_PEAK_LEG
 from terminal_sim_ros.core.simulation import History
 
 STOP_SPEED_MPS = ModelOptions().stop_speed_mps
@@ -120,22 +119,24 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
             'time_s': t_td,
             'order': order,
             'sink_rate_mps': vz,
-            'pitch_deg': math.degrees(_interp(t_td, t, x[:, 7])),
-            'roll_deg': math.degrees(_interp(t_td, t, x[:, 6])),
-            'heading_deg': math.degrees(_interp(t_td, t, x[:, 8])),
+            'pitch_deg': math.degrees(_interp(t_td, t, x[:, L.X_THETA_RAD])),
+            'roll_deg': math.degrees(_interp(t_td, t, x[:, L.X_PHI_RAD])),
+            'heading_deg': math.degrees(_interp(t_td, t, x[:, L.X_PSI_RAD])),
             'flight_path_deg': math.degrees(math.atan2(-vz, math.hypot(vx, vy))),
             'airspeed_mps': _interp(t_td, t, h.output(L.Y_AIRSPEED_MPS)),
-            'x_m': _interp(t_td, t, x[:, 0]),
-            'y_m': _interp(t_td, t, x[:, 1]),
+            'x_m': _interp(t_td, t, x[:, L.X_X_RWY_M]),
+            'y_m': _interp(t_td, t, x[:, L.X_Y_RWY_M]),
         }
     gear = {}
     for i, name in enumerate(h.leg_names):
-        o = N_PEAK_LEG * i
-        gear[name] = {'max_vertical_n': float(h.peaks[o]), 'max_lateral_n': float(h.peaks[o + 1]),
-                      'max_longitudinal_n': float(h.peaks[o + 2]),
-                      'max_stroke_m': float(h.peaks[o + 3])}
-    base = N_PEAK_LEG * len(h.leg_names)
-    clearance = {name: float(h.peaks[base + j]) for j, name in enumerate(h.point_names)}
+        o = L.N_PEAK_LEG * i
+        gear[name] = {'max_vertical_n': float(h.peaks[o + L.PK_FORCE_VERTICAL_N]),
+                      'max_lateral_n': float(h.peaks[o + L.PK_FORCE_LAT_N]),
+                      'max_longitudinal_n': float(h.peaks[o + L.PK_FORCE_LONG_N]),
+                      'max_stroke_m': float(h.peaks[o + L.PK_STROKE_M])}
+    base = L.N_PEAK_LEG * len(h.leg_names)
+    clearance = {name: float(h.peaks[base + L.N_PEAK_POINT * j + L.PK_CLEARANCE_M])
+                 for j, name in enumerate(h.point_names)}
     clearance_where = {}
     for name in h.point_names:
         col = h.point(name, L.YP_CLEARANCE_M)
@@ -157,11 +158,12 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
     rollout = None
     max_dev = None
     if t_td is not None:
-        x_td = _interp(t_td, t, x[:, 0])
-        x_end = _interp(stops[0].time_s, t, x[:, 0]) if stopped else float(x[-1, 0])
+        x_td = _interp(t_td, t, x[:, L.X_X_RWY_M])
+        x_end = (_interp(stops[0].time_s, t, x[:, L.X_X_RWY_M]) if stopped
+                 else float(x[-1, L.X_X_RWY_M]))
         rollout = x_end - x_td
         after = t >= t_td
-        max_dev = float(np.max(np.abs(x[after, 1]))) if np.any(after) else None
+        max_dev = float(np.max(np.abs(x[after, L.X_Y_RWY_M]))) if np.any(after) else None
     return {
         'touchdown': touchdown,
         'gear': gear,

@@ -337,9 +337,9 @@ def _term_sums(af: Arr, ai: IArr) -> None:
     for slot in range(2 * L.N_COEF):
         acc = 0.0
         for _ in range(ai[L.AI_N_BY_SLOT + slot]):
-            t = ai[U(k)]
-            mi = ai[U(k + 1)]
-            k += 2
+            t = ai[U(k + L.BS_TERM)]
+            mi = ai[U(k + L.BS_MULTIPLIER)]
+            k += L.BY_SLOT_WIDTH
             if mi < 0:
                 acc += af[U(o_tv + t)]
             else:
@@ -401,15 +401,15 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     cgy = p[L.P_CG_OFFSET_M + 1]
     cgz = p[L.P_CG_OFFSET_M + 2]
 
-    u = x[3]
-    v = x[4]
-    w = x[5]
-    phi = x[6]
-    theta = x[7]
-    psi = x[8]
-    pr = x[9]
-    qr = x[10]
-    rr = x[11]
+    u = x[L.X_U_MPS]
+    v = x[L.X_V_MPS]
+    w = x[L.X_W_MPS]
+    phi = x[L.X_PHI_RAD]
+    theta = x[L.X_THETA_RAD]
+    psi = x[L.X_PSI_RAD]
+    pr = x[L.X_P_RADPS]
+    qr = x[L.X_Q_RADPS]
+    rr = x[L.X_R_RADPS]
     cph, sph = math.cos(phi), math.sin(phi)
     cth, sth = math.cos(theta), math.sin(theta)
     cps, sps = math.cos(psi), math.sin(psi)
@@ -424,20 +424,23 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     m21 = cph * sth * sps - sph * cps
     m22 = cph * cth
 
-    h_cg = -x[2]
+    h_cg = -x[L.X_Z_RWY_M]
     altitude = p[L.P_RUNWAY_ELEVATION_M] + h_cg
     _, _, rho, a_sound = isa(altitude, p[L.P_DT_ISA_K])
 
     # ---- air-relative velocity and air data ---------------------------------------------
-    wx = env[0]
-    wy = env[1]
-    wz = env[2]
+    wx = env[L.E_WIND_RWY_MPS]
+    wy = env[L.E_WIND_RWY_MPS + 1]
+    wz = env[L.E_WIND_RWY_MPS + 2]
+    gp = env[L.E_GUST_RATE_RADPS]
+    gq = env[L.E_GUST_RATE_RADPS + 1]
+    gr = env[L.E_GUST_RATE_RADPS + 2]
     ua = u - (m00 * wx + m01 * wy + m02 * wz)
     va = v - (m10 * wx + m11 * wy + m12 * wz)
     wa = w - (m20 * wx + m21 * wy + m22 * wz)
-    pa = pr - (m00 * env[3] + m01 * env[4] + m02 * env[5])
-    qa = qr - (m10 * env[3] + m11 * env[4] + m12 * env[5])
-    ra = rr - (m20 * env[3] + m21 * env[4] + m22 * env[5])
+    pa = pr - (m00 * gp + m01 * gq + m02 * gr)
+    qa = qr - (m10 * gp + m11 * gq + m12 * gr)
+    ra = rr - (m20 * gp + m21 * gq + m22 * gr)
     vuw2, vt2, vt, alpha, beta, qbar, mach = air_data(ua, va, wa, rho, a_sound)
     # lift, drag and pitching moment (the forces in the x-z plane of the stability axes):
     # total dynamic pressure, crossflow (u-w) one, or the total one blending into the
@@ -569,7 +572,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         c_axis = -ez_rwy
         if c_axis < 0.05:
             c_axis = 0.05
-        pen_ext = x[2] + m02 * rax + m12 * ray + m22 * raz
+        pen_ext = x[L.X_Z_RWY_M] + m02 * rax + m12 * ray + m22 * raz
         tire_defl = pen_ext - s * c_axis
         # velocity of the extended point (rigid with the body)
         wrx, wry, wrz = _cross(pr, qr, rr, rax, ray, raz)
@@ -678,16 +681,16 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             y[yo + L.YL_FORCE_BODY_N] = bfx
             y[yo + L.YL_FORCE_BODY_N + 1] = bfy
             y[yo + L.YL_FORCE_BODY_N + 2] = bfz
-            y[yo + L.YL_POINT_RWY_M] = x[0] + m00 * rcx + m10 * rcy + m20 * rcz
-            y[yo + L.YL_POINT_RWY_M + 1] = x[1] + m01 * rcx + m11 * rcy + m21 * rcz
+            y[yo + L.YL_POINT_RWY_M] = x[L.X_X_RWY_M] + m00 * rcx + m10 * rcy + m20 * rcz
+            y[yo + L.YL_POINT_RWY_M + 1] = x[L.X_Y_RWY_M] + m01 * rcx + m11 * rcy + m21 * rcz
             y[yo + L.YL_POINT_RWY_M + 2] = tire_defl
     pbase = L.P_LEG0 + L.NP_LEG * n_legs
     for j in range(n_points):
         o = pbase + L.NP_POINT * j
-        rpx = p[o] - cgx
-        rpy = p[o + 1] - cgy
-        rpz = p[o + 2] - cgz
-        pen = x[2] + m02 * rpx + m12 * rpy + m22 * rpz
+        rpx = p[o + L.SP_POINT_M] - cgx
+        rpy = p[o + L.SP_POINT_M + 1] - cgy
+        rpz = p[o + L.SP_POINT_M + 2] - cgz
+        pen = x[L.X_Z_RWY_M] + m02 * rpx + m12 * rpy + m22 * rpz
         f_n = 0.0
         if pen > 0.0:
             wpx, wpy, wpz = _cross(pr, qr, rr, rpx, rpy, rpz)
@@ -719,9 +722,9 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             yo = L.Y_LEG0 + L.NY_LEG * n_legs + L.NY_POINT * j
             y[yo + L.YP_CLEARANCE_M] = -pen
             y[yo + L.YP_FORCE_N] = f_n
-            y[yo + L.YP_POINT_RWY_M] = x[0] + m00 * rpx + m10 * rpy + m20 * rpz
-            y[yo + L.YP_POINT_RWY_M + 1] = x[1] + m01 * rpx + m11 * rpy + m21 * rpz
-            y[yo + L.YP_POINT_RWY_M + 2] = x[2] + m02 * rpx + m12 * rpy + m22 * rpz
+            y[yo + L.YP_POINT_RWY_M] = x[L.X_X_RWY_M] + m00 * rpx + m10 * rpy + m20 * rpz
+            y[yo + L.YP_POINT_RWY_M + 1] = x[L.X_Y_RWY_M] + m01 * rpx + m11 * rpy + m21 * rpz
+            y[yo + L.YP_POINT_RWY_M + 2] = x[L.X_Z_RWY_M] + m02 * rpx + m12 * rpy + m22 * rpz
 
     # ---- gravity ------------------------------------------------------------------------
     g = p[L.P_GRAVITY_MPS2]
@@ -795,19 +798,19 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     qdot = ry / iyy
     rdot = (ixz * rx + ixx * rz) / gam
 
-    xdot[0] = vnx
-    xdot[1] = vny
-    xdot[2] = vnz
-    xdot[3] = udot
-    xdot[4] = vdot
-    xdot[5] = wdot
+    xdot[L.X_X_RWY_M] = vnx
+    xdot[L.X_Y_RWY_M] = vny
+    xdot[L.X_Z_RWY_M] = vnz
+    xdot[L.X_U_MPS] = udot
+    xdot[L.X_V_MPS] = vdot
+    xdot[L.X_W_MPS] = wdot
     tth = sth / cth
-    xdot[6] = pr + (qr * sph + rr * cph) * tth
-    xdot[7] = qr * cph - rr * sph
-    xdot[8] = (qr * sph + rr * cph) / cth
-    xdot[9] = pdot
-    xdot[10] = qdot
-    xdot[11] = rdot
+    xdot[L.X_PHI_RAD] = pr + (qr * sph + rr * cph) * tth
+    xdot[L.X_THETA_RAD] = qr * cph - rr * sph
+    xdot[L.X_PSI_RAD] = (qr * sph + rr * cph) / cth
+    xdot[L.X_P_RADPS] = pdot
+    xdot[L.X_Q_RADPS] = qdot
+    xdot[L.X_R_RADPS] = rdot
 
     if want_out:
         y[L.Y_ALPHA_RAD] = alpha

@@ -20,12 +20,15 @@ import numpy as np
 import numpy.typing as npt
 from numba import njit
 
-MAX_DIMS = 4
+from terminal_sim_ros.core import layout as L
+from terminal_sim_ros.core.layout import AXMETA_WIDTH, MAX_DIMS, META_WIDTH
+
 # a[U(i)]: the index as unsigned, so numba emits no negative-index wraparound for it (every
 # index so written is non-negative by construction)
 U = np.uint64
-META_WIDTH = 2 + 3 * MAX_DIMS   # ndim, var ids, bp offsets, lengths, value offset
-AXMETA_WIDTH = 3                # distinct axis: variable id, breakpoint offset, length
+# a table's metadata row (TM_* in core/layout.py, META_WIDTH entries): number of axes, per
+# axis its variable id, breakpoint offset and length, then the offset of its values; a
+# distinct axis (AX_*, AXMETA_WIDTH entries): variable id, breakpoint offset, length
 
 
 @dataclass(frozen=True)
@@ -83,13 +86,13 @@ def pack_tables(tables: Sequence[Table], var_ids: Sequence[Sequence[int]]) -> Pa
     vals: list[float] = []
     for t, (table, ids) in enumerate(zip(tables, var_ids)):
         nd = len(table.axes)
-        meta[t, 0] = nd
+        meta[t, L.TM_N_DIMS] = nd
         for k in range(nd):
-            meta[t, 1 + k] = ids[k]
-            meta[t, 1 + MAX_DIMS + k] = len(bps)
-            meta[t, 1 + 2 * MAX_DIMS + k] = len(table.breakpoints[k])
+            meta[t, L.TM_VARS + k] = ids[k]
+            meta[t, L.TM_BP_OFFSETS + k] = len(bps)
+            meta[t, L.TM_LENGTHS + k] = len(table.breakpoints[k])
             bps.extend(float(v) for v in table.breakpoints[k])
-        meta[t, 1 + 3 * MAX_DIMS] = len(vals)
+        meta[t, L.TM_VALUES] = len(vals)
         vals.extend(float(v) for v in np.ravel(table.values, order='C'))
     return meta, np.array(bps or [0.0]), np.array(vals or [0.0])
 
@@ -122,7 +125,7 @@ def _locate_from(bp: npt.NDArray[np.float64], off: int, n: int, x: float, hint: 
     one only saves the bisection's steps. The model passes the index of its previous
     evaluation, nearly always right: over ``crosswind_8mps`` (7,564 steps, four
     evaluations each) the interval of alpha changes 31 times, that of the elevator 13.
-    Locating the Navion's nine axes then takes 38 ns instead of 54 ns. The ends (and one
+    The ends (and one
     breakpoint, and NaN) are the bisection's business: no interval holds an ``x`` beyond
     them, at the first breakpoint both give weight 0."""
     if 0 <= hint <= n - 2:
@@ -139,8 +142,8 @@ def interp_row(meta: npt.NDArray[np.int64], row: int, bp: npt.NDArray[np.float64
     """Multilinear interpolation of the table whose ``META_WIDTH`` metadata entries start at
     ``meta[row]`` of a flat metadata array (the body of :func:`interp_packed`, shared with
     the model's packed database, :meth:`terminal_sim_ros.core.aero.PackedAero.as_tuple`)."""
-    nd = meta[U(row)]
-    voff = meta[U(row + 1 + 3 * MAX_DIMS)]
+    nd = meta[U(row + L.TM_N_DIMS)]
+    voff = meta[U(row + L.TM_VALUES)]
     if nd == 0:
         return vals[U(voff)]
     idx0 = 0
@@ -154,17 +157,20 @@ def interp_row(meta: npt.NDArray[np.int64], row: int, bp: npt.NDArray[np.float64
     n1 = 1
     n2 = 1
     n3 = 1
-    idx0, w0 = _locate(bp, meta[U(row + 1 + MAX_DIMS)], meta[U(row + 1 + 2 * MAX_DIMS)],
-                       x[meta[U(row + 1)]])
+    idx0, w0 = _locate(bp, meta[U(row + L.TM_BP_OFFSETS)], meta[U(row + L.TM_LENGTHS)],
+                       x[meta[U(row + L.TM_VARS)]])
     if nd > 1:
-        n1 = meta[U(row + 2 + 2 * MAX_DIMS)]
-        idx1, w1 = _locate(bp, meta[U(row + 2 + MAX_DIMS)], n1, x[meta[U(row + 2)]])
+        n1 = meta[U(row + L.TM_LENGTHS + 1)]
+        idx1, w1 = _locate(bp, meta[U(row + L.TM_BP_OFFSETS + 1)], n1,
+                           x[meta[U(row + L.TM_VARS + 1)]])
     if nd > 2:
-        n2 = meta[U(row + 3 + 2 * MAX_DIMS)]
-        idx2, w2 = _locate(bp, meta[U(row + 3 + MAX_DIMS)], n2, x[meta[U(row + 3)]])
+        n2 = meta[U(row + L.TM_LENGTHS + 2)]
+        idx2, w2 = _locate(bp, meta[U(row + L.TM_BP_OFFSETS + 2)], n2,
+                           x[meta[U(row + L.TM_VARS + 2)]])
     if nd > 3:
-        n3 = meta[U(row + 4 + 2 * MAX_DIMS)]
-        idx3, w3 = _locate(bp, meta[U(row + 4 + MAX_DIMS)], n3, x[meta[U(row + 4)]])
+        n3 = meta[U(row + L.TM_LENGTHS + 3)]
+        idx3, w3 = _locate(bp, meta[U(row + L.TM_BP_OFFSETS + 3)], n3,
+                           x[meta[U(row + L.TM_VARS + 3)]])
     # strides of the C-ordered value block
     s3 = 1
     s2 = n3
@@ -175,7 +181,7 @@ def interp_row(meta: npt.NDArray[np.int64], row: int, bp: npt.NDArray[np.float64
         weight = 1.0
         off = voff
         b = c & 1
-        if meta[U(row + 1 + 2 * MAX_DIMS)] == 1:
+        if meta[U(row + L.TM_LENGTHS)] == 1:
             if b:
                 continue
         off += (idx0 + b) * s0
@@ -228,10 +234,10 @@ def shared_axes(meta: npt.NDArray[np.int64], bp: npt.NDArray[np.float64], n_tabl
     rows: list[tuple[int, int, int]] = []
     tabax = -np.ones((max(n_tables, 1), MAX_DIMS), dtype=np.int64)
     for t in range(n_tables):
-        for k in range(int(meta[t, 0])):
-            var = int(meta[t, 1 + k])
-            off = int(meta[t, 1 + MAX_DIMS + k])
-            n = int(meta[t, 1 + 2 * MAX_DIMS + k])
+        for k in range(int(meta[t, L.TM_N_DIMS])):
+            var = int(meta[t, L.TM_VARS + k])
+            off = int(meta[t, L.TM_BP_OFFSETS + k])
+            n = int(meta[t, L.TM_LENGTHS + k])
             key = (var, tuple(bp[off:off + n].tolist()))
             if key not in keys:
                 keys[key] = len(rows)
@@ -251,7 +257,8 @@ def locate_axes_flat(axmeta: npt.NDArray[np.int64], ax_off: int, n_axes: int,
     (:func:`_locate_from`: the same result from any start)."""
     for a in range(n_axes):
         r = ax_off + AXMETA_WIDTH * a
-        i, wt = _locate_from(bp, axmeta[U(r + 1)], axmeta[U(r + 2)], x[axmeta[U(r)]],
+        i, wt = _locate_from(bp, axmeta[U(r + L.AX_BP_OFFSET)], axmeta[U(r + L.AX_LENGTH)],
+                             x[axmeta[U(r + L.AX_VAR)]],
                              idx[U(idx_off + a)])
         idx[U(idx_off + a)] = i
         w[U(w_off + a)] = wt

@@ -61,17 +61,17 @@ def _flight_state(z: Arr, base_x: Arr, base_act: Arr, gamma_rad: float, x: Arr,
     for i in range(act.shape[0]):
         act[i] = base_act[i]
     theta, phi, psi, vg = z[0], z[1], z[2], z[3]
-    x[6] = phi
-    x[7] = theta
-    x[8] = psi
+    x[L.X_PHI_RAD] = phi
+    x[L.X_THETA_RAD] = theta
+    x[L.X_PSI_RAD] = psi
     vn = vg * math.cos(gamma_rad)
     vd = -vg * math.sin(gamma_rad)
     cph, sph = math.cos(phi), math.sin(phi)
     cth, sth = math.cos(theta), math.sin(theta)
     cps, sps = math.cos(psi), math.sin(psi)
-    x[3] = cth * cps * vn - sth * vd
-    x[4] = (sph * sth * cps - cph * sps) * vn + sph * cth * vd
-    x[5] = (cph * sth * cps + sph * sps) * vn + cph * cth * vd
+    x[L.X_U_MPS] = cth * cps * vn - sth * vd
+    x[L.X_V_MPS] = (sph * sth * cps - cph * sps) * vn + sph * cth * vd
+    x[L.X_W_MPS] = (cph * sth * cps + sph * sps) * vn + cph * cth * vd
     act[L.A_ELEVATOR_RAD] = z[4]
     act[L.A_AILERON_RAD] = z[5]
     act[L.A_RUDDER_RAD] = z[6]
@@ -87,8 +87,8 @@ def _flight_residual(z: Arr, base_x: Arr, base_act: Arr, env: Arr, p: Arr, aero:
     _flight_state(z, base_x, base_act, gamma_rad, x, act)
     derivatives(x, act, env, p, aero, xdot, y, True)
     for i in range(3):
-        r[i] = xdot[3 + i] / 9.81
-        r[3 + i] = xdot[9 + i] * _MOMENT_SCALE
+        r[i] = xdot[L.X_V_BODY_MPS + i] / 9.81
+        r[3 + i] = xdot[L.X_OMEGA_BODY_RADPS + i] * _MOMENT_SCALE
     r[6] = (y[L.Y_AIRSPEED_MPS] - airspeed_mps) / airspeed_mps
     r[7] = z[2] if wing_low else y[L.Y_BETA_RAD]
 
@@ -301,7 +301,7 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
                         'no lift to fly on)')
     sim = _blank_sim(ac, opt)
     env = np.zeros(L.N_ENV)
-    env[0:3] = wind_rwy_mps
+    env[L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3] = wind_rwy_mps
     wind = np.array(wind_rwy_mps, dtype=float)
     n_x = len(sim.x)
     act = np.zeros(L.N_ACT)
@@ -309,9 +309,9 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
 
     # the state without attitude and velocity (those come from the unknowns z)
     base_x = np.zeros(n_x)
-    base_x[0] = x_rwy_m
-    base_x[1] = y_rwy_m
-    base_x[2] = -height_m
+    base_x[L.X_X_RWY_M] = x_rwy_m
+    base_x[L.X_Y_RWY_M] = y_rwy_m
+    base_x[L.X_Z_RWY_M] = -height_m
     wing_low = technique == 'wing_low'
     xw, aw, xdot, yw = np.zeros(n_x), np.zeros(L.N_ACT), np.zeros(n_x), np.zeros_like(sim.y)
 
@@ -361,7 +361,8 @@ def trim_flight(ac: Aircraft, opt: ModelOptions, *, airspeed_mps: float, gamma_r
                             f'[{lim.min_value}, {lim.max_value}]')
     return TrimResult(
         alpha_rad=float(y[L.Y_ALPHA_RAD]), beta_rad=float(y[L.Y_BETA_RAD]),
-        theta_rad=float(x[7]), phi_rad=float(x[6]), psi_rad=float(x[8]),
+        theta_rad=float(x[L.X_THETA_RAD]), phi_rad=float(x[L.X_PHI_RAD]),
+        psi_rad=float(x[L.X_PSI_RAD]),
         elevator_rad=float(a[L.A_ELEVATOR_RAD]), aileron_rad=float(a[L.A_AILERON_RAD]),
         rudder_rad=float(a[L.A_RUDDER_RAD]), throttle=float(a[L.A_THROTTLE]),
         flap_rad=flap_rad, airspeed_mps=float(y[L.Y_AIRSPEED_MPS]),
@@ -389,23 +390,25 @@ def trim_on_ground(ac: Aircraft, opt: ModelOptions, *, act: Arr | None = None,
     ac_nf = replace(ac, legs=tuple(replace(leg, seal_friction_fraction=0.0) for leg in ac.legs))
     sim = _blank_sim(ac_nf, opt)
     env = np.zeros(L.N_ENV)
-    env[0:3] = wind_rwy_mps
+    env[L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3] = wind_rwy_mps
     n_x = len(sim.x)
     strokes = np.array([leg.stroke_m for leg in ac.legs])
     relax = [(leg.relaxation_longitudinal_m / leg.longitudinal_stiffness,
               leg.relaxation_lateral_m / leg.cornering_per_rad) for leg in ac.legs]
-    idx_s = [L.X_LEG0 + L.NX_LEG * i for i in range(n_legs)]
+    idx_s = [L.X_LEG0 + L.NX_LEG * i + L.XL_STROKE_M for i in range(n_legs)]
+    idx_tx = [L.X_LEG0 + L.NX_LEG * i + L.XL_TIRE_X_M for i in range(n_legs)]
+    idx_ty = [L.X_LEG0 + L.NX_LEG * i + L.XL_TIRE_Y_M for i in range(n_legs)]
 
     def unpack(z: Arr) -> Arr:
         # z: h, theta, phi, then (with friction) tire deflections x and y per leg
         x = np.zeros(n_x)
-        x[0], x[1] = x_rwy_m, y_rwy_m
-        x[2] = -z[0]
-        x[6], x[7], x[8] = z[2], z[1], psi_rad
+        x[L.X_X_RWY_M], x[L.X_Y_RWY_M] = x_rwy_m, y_rwy_m
+        x[L.X_Z_RWY_M] = -z[0]
+        x[L.X_PHI_RAD], x[L.X_THETA_RAD], x[L.X_PSI_RAD] = z[2], z[1], psi_rad
         for i in range(n_legs):
             if len(z) > 3:
-                x[idx_s[i] + 1] = z[3 + 2 * i] * relax[i][0]
-                x[idx_s[i] + 2] = z[3 + 2 * i + 1] * relax[i][1]
+                x[idx_tx[i]] = z[3 + 2 * i] * relax[i][0]
+                x[idx_ty[i]] = z[3 + 2 * i + 1] * relax[i][1]
         x[idx_s] = 0.0
         topped = _eval(sim, x, a, env)[0][idx_s] <= 0.0       # rests on the extension stop
         x[idx_s] = strokes
@@ -429,9 +432,11 @@ def trim_on_ground(ac: Aircraft, opt: ModelOptions, *, act: Arr | None = None,
     def residual(z: Arr) -> Arr:
         x = unpack(z)
         xdot, _ = _eval(sim, x, a, env)
-        r = [xdot[5] / 9.81, xdot[9] * ixx / w_n, xdot[10] * iyy / w_n]
+        r = [xdot[L.X_W_MPS] / 9.81, xdot[L.X_P_RADPS] * ixx / w_n,
+             xdot[L.X_Q_RADPS] * iyy / w_n]
         if len(z) > 3:
-            r.extend([xdot[3] / 9.81, xdot[4] / 9.81, xdot[11] * izz / w_n])
+            r.extend([xdot[L.X_U_MPS] / 9.81, xdot[L.X_V_MPS] / 9.81,
+                      xdot[L.X_R_RADPS] * izz / w_n])
             r.extend(1e-4 * z[3:])
         return np.array(r)
 
@@ -494,7 +499,7 @@ def jacobian(ac: Aircraft, opt: ModelOptions, trim: TrimResult,
     """Central-difference Jacobian of the rigid-body derivatives (12 x 12) at a trim."""
     sim = _blank_sim(ac, opt)
     env = np.zeros(L.N_ENV)
-    env[0:3] = wind_rwy_mps
+    env[L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3] = wind_rwy_mps
     n = L.NX_RIGID
     jac = np.zeros((n, n))
     for k in range(n):
