@@ -25,6 +25,7 @@ from terminal_sim_ros.core.aero import LONGITUDINAL_PRESSURE, AeroDatabase, load
 from terminal_sim_ros.core.config import Section, load_versioned
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.tables import Table
+from terminal_sim_ros.core.units import G0_MPS2
 
 SCHEMA_VERSION = 1
 
@@ -356,7 +357,7 @@ class ModelOptions:
 
     ground_effect: bool = True
     gravity_model: str = 'constant'      # or 'inverse_square'
-    gravity_mps2: float = 9.80665
+    gravity_mps2: float = G0_MPS2
     earth_radius_m: float = 6371000.0
     runway_elevation_m: float = 0.0
     dt_isa_k: float = 0.0

@@ -16,13 +16,17 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from terminal_sim_ros.core.units import G0_MPS2
+
 R_AIR_J_PER_KG_K = 8.31432e3 / 28.9644   # specific gas constant of air (USSA-1976)
 GAMMA_AIR = 1.4
-G0_MPS2 = 9.80665
 R0_GEOPOTENTIAL_M = 6356766.0
 T0_K = 288.15
 P0_PA = 101325.0
 RHO0_KGPM3 = P0_PA / (R_AIR_J_PER_KG_K * T0_K)
+# the sea-level density as the standard tabulates it (Table I, 1.2250 kg/m^3; RHO0_KGPM3
+# computes it to 1.2249992): the density ratio of the piston-power lapse is taken to it
+RHO_SL_TABULATED_KGPM3 = 1.225
 
 # layer bases: geopotential height (m), temperature gradient (K/m)
 _H_BASE_M = np.array([0.0, 11000.0, 20000.0, 32000.0, 47000.0, 51000.0, 71000.0])

@@ -32,7 +32,7 @@ from numba import njit
 from terminal_sim_ros.core import HOT_PATH
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import AeroArrays
-from terminal_sim_ros.core.model import derivatives, friction_caps
+from terminal_sim_ros.core.model import C_AXIS_MIN, derivatives, friction_caps
 
 Arr = npt.NDArray[np.float64]
 IArr = npt.NDArray[np.int64]
@@ -103,8 +103,8 @@ def event_values(x: Arr, p: Arr, out: Arr) -> float:
         raz = p[o + L.LP_ATTACH_M + 2] - cgz
         c_axis = -(m02 * p[o + L.LP_AXIS] + m12 * p[o + L.LP_AXIS + 1]
                    + m22 * p[o + L.LP_AXIS + 2])
-        if c_axis < 0.05:
-            c_axis = 0.05
+        if c_axis < C_AXIS_MIN:
+            c_axis = C_AXIS_MIN
         out[i] = x[L.X_Z_RWY_M] + m02 * rax + m12 * ray + m22 * raz - s * c_axis
         if out[i] <= 0.0:
             all_down = False

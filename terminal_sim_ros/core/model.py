@@ -36,9 +36,10 @@ from numba import njit
 from terminal_sim_ros.core import HOT_PATH
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import AeroArrays, pack_aero_arrays
-from terminal_sim_ros.core.atmosphere import isa
+from terminal_sim_ros.core.atmosphere import RHO_SL_TABULATED_KGPM3, isa
 from terminal_sim_ros.core.frames import air_velocity
 from terminal_sim_ros.core.tables import META_WIDTH, interp_row, locate_axes_flat
+from terminal_sim_ros.core.units import DEG, G0_MPS2
 
 Arr = npt.NDArray[np.float64]
 IArr = npt.NDArray[np.int64]
@@ -46,6 +47,21 @@ IArr = npt.NDArray[np.int64]
 # index so written is non-negative by construction); in the term sums, whose indices all
 # come from the packed database, the wraparound code was a fifth of the model's time
 U = np.uint64
+
+# sideslip over which the lift, drag and pitching moment's dynamic pressure blends from the
+# total one into the crossflow (u-w) one (P_LON_PRESSURE 0): from 30 deg over 30 deg
+BLEND_BETA_START_RAD = 30.0 * DEG
+BLEND_BETA_WIDTH_RAD = 30.0 * DEG
+# Gagg-Ferrar lapse of piston power with the density ratio sigma (Gudmundsson, *General
+# Aviation Aircraft Design*, section 7.2): P/P_SL = (sigma - 0.117) / 0.883
+GAGG_FERRAR_OFFSET = 0.117
+# least cosine taken between a strut's axis and the runway's vertical (about 87 deg): a
+# strut tilted further (the airplane on its side) still carries the tire's load
+C_AXIS_MIN = 0.05
+# time constant with which a tire off the ground relaxes its deflection states to zero
+TIRE_UNLOADED_TAU_S = 0.02
+# sliding speed over which a structure point's friction builds up (tanh(v / this))
+POINT_SLIDE_SPEED_MPS = 0.1
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -452,7 +468,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     elif mode_q > 0.5:
         qbar_uw = qbar
     else:
-        sblend = (abs(beta) - 0.5235987755982988) / 0.5235987755982988
+        sblend = (abs(beta) - BLEND_BETA_START_RAD) / BLEND_BETA_WIDTH_RAD
         if sblend <= 0.0:
             qbar_uw = qbar
         elif sblend >= 1.0:
@@ -514,8 +530,8 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     thrust = 0.0
     prop_t = int(p[L.P_PROP_TABLE])
     if prop_t >= 0:
-        sigma = rho / 1.225
-        lapse = (sigma - 0.117) / 0.883
+        sigma = rho / RHO_SL_TABULATED_KGPM3
+        lapse = (sigma - GAGG_FERRAR_OFFSET) / (1.0 - GAGG_FERRAR_OFFSET)
         if lapse < 0.0:
             lapse = 0.0
         idle = p[L.P_IDLE_FRACTION]
@@ -570,8 +586,8 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         # vertical (runway z) components
         ez_rwy = m02 * ex + m12 * ey + m22 * ez
         c_axis = -ez_rwy
-        if c_axis < 0.05:
-            c_axis = 0.05
+        if c_axis < C_AXIS_MIN:
+            c_axis = C_AXIS_MIN
         pen_ext = x[L.X_Z_RWY_M] + m02 * rax + m12 * ray + m22 * raz
         tire_defl = pen_ext - s * c_axis
         # velocity of the extended point (rigid with the body)
@@ -592,8 +608,8 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             # airborne with the strut on its extension stop: nothing to solve
             sdot = 0.0
             f_n = 0.0
-            zxd = -zx / 0.02
-            zyd = -zy / 0.02
+            zxd = -zx / TIRE_UNLOADED_TAU_S
+            zyd = -zy / TIRE_UNLOADED_TAU_S
         else:
             # outputs not wanted: y holds those of a nearby state (the integrator's first
             # stage of this step), whose stroke rate starts the solve
@@ -649,8 +665,8 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
                 f_long = -mux * f_n
                 f_lat = -muy * f_n
             else:
-                zxd = -zx / 0.02
-                zyd = -zy / 0.02
+                zxd = -zx / TIRE_UNLOADED_TAU_S
+                zyd = -zy / TIRE_UNLOADED_TAU_S
         xdot[xi + L.XL_STROKE_M] = sdot
         xdot[xi + L.XL_TIRE_X_M] = zxd
         xdot[xi + L.XL_TIRE_Y_M] = zyd
@@ -704,7 +720,7 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             gfx = 0.0
             gfy = 0.0
             if vh > 1e-9:
-                mu = p[o + L.SP_MU] * math.tanh(vh / 0.1)
+                mu = p[o + L.SP_MU] * math.tanh(vh / POINT_SLIDE_SPEED_MPS)
                 gfx = -mu * f_n * vpx / vh
                 gfy = -mu * f_n * vpy / vh
             gfz = -f_n
@@ -820,10 +836,9 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
         y[L.Y_MACH] = mach
         y[L.Y_HB] = h_ge / span
         y[L.Y_HEIGHT_CG_M] = h_cg
-        g0 = 9.80665
-        y[L.Y_LOAD_FACTOR] = (fax + tx + fgx) / (mass * g0)
-        y[L.Y_LOAD_FACTOR + 1] = (fay + ty + fgy) / (mass * g0)
-        y[L.Y_LOAD_FACTOR + 2] = -(faz + tz + fgz) / (mass * g0)
+        y[L.Y_LOAD_FACTOR] = (fax + tx + fgx) / (mass * G0_MPS2)
+        y[L.Y_LOAD_FACTOR + 1] = (fay + ty + fgy) / (mass * G0_MPS2)
+        y[L.Y_LOAD_FACTOR + 2] = -(faz + tz + fgz) / (mass * G0_MPS2)
         y[L.Y_OMEGA_DOT] = pdot
         y[L.Y_OMEGA_DOT + 1] = qdot
         y[L.Y_OMEGA_DOT + 2] = rdot

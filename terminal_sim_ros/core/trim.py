@@ -48,6 +48,10 @@ Arr = npt.NDArray[np.float64]
 # flight-trim unknowns z: theta, phi, psi, ground speed, elevator, aileron, rudder, throttle
 N_Z = 8
 _MOMENT_SCALE = 10.0          # angular accelerations weigh 10x (1 rad/s^2 against 1 g)
+# the residuals' unit of acceleration: a weight of about 1 g, not the model's gravity (that
+# is P_GRAVITY_MPS2); any value near 1 g weighs them alike (9.80665 would move the trimmed
+# states in their last bits only)
+_ACCEL_SCALE_MPS2 = 9.81
 
 
 @njit(cache=True, error_model='numpy')
@@ -87,7 +91,7 @@ def _flight_residual(z: Arr, base_x: Arr, base_act: Arr, env: Arr, p: Arr, aero:
     _flight_state(z, base_x, base_act, gamma_rad, x, act)
     derivatives(x, act, env, p, aero, xdot, y, True)
     for i in range(3):
-        r[i] = xdot[L.X_V_BODY_MPS + i] / 9.81
+        r[i] = xdot[L.X_V_BODY_MPS + i] / _ACCEL_SCALE_MPS2
         r[3 + i] = xdot[L.X_OMEGA_BODY_RADPS + i] * _MOMENT_SCALE
     r[6] = (y[L.Y_AIRSPEED_MPS] - airspeed_mps) / airspeed_mps
     r[7] = z[2] if wing_low else y[L.Y_BETA_RAD]
@@ -426,16 +430,16 @@ def trim_on_ground(ac: Aircraft, opt: ModelOptions, *, act: Arr | None = None,
         return x
 
     # moments in units of weight x 1 m, so small and large inertias scale alike
-    w_n = ac.mass_kg * opt.mass_scale * 9.81
+    w_n = ac.mass_kg * opt.mass_scale * _ACCEL_SCALE_MPS2
     ixx, iyy, izz, _ = (i * opt.mass_scale for i in ac.inertia_kgm2)
 
     def residual(z: Arr) -> Arr:
         x = unpack(z)
         xdot, _ = _eval(sim, x, a, env)
-        r = [xdot[L.X_W_MPS] / 9.81, xdot[L.X_P_RADPS] * ixx / w_n,
+        r = [xdot[L.X_W_MPS] / _ACCEL_SCALE_MPS2, xdot[L.X_P_RADPS] * ixx / w_n,
              xdot[L.X_Q_RADPS] * iyy / w_n]
         if len(z) > 3:
-            r.extend([xdot[L.X_U_MPS] / 9.81, xdot[L.X_V_MPS] / 9.81,
+            r.extend([xdot[L.X_U_MPS] / _ACCEL_SCALE_MPS2, xdot[L.X_V_MPS] / _ACCEL_SCALE_MPS2,
                       xdot[L.X_R_RADPS] * izz / w_n])
             r.extend(1e-4 * z[3:])
         return np.array(r)
