@@ -2,27 +2,34 @@
 
 One function, :func:`derivatives`, computes the time derivative of the continuous state and
 (optionally) every output, for the offline runner, the sweeps and the ROS node alike. It
-sums, in body axes about the actual CG:
+sums, in body axes about the actual CG, the subsystems (each a function of its own, inlined
+into it by the compiler):
 
 - aerodynamics from the table database (:mod:`terminal_sim_ros.core.aero`), with the wind
   entering through the air-relative velocity (Stevens & Lewis, *Aircraft Control and
   Simulation*, 3rd ed., section 2.3) and ground effect through h/b of the database's
-  reference point at the current attitude over a level runway;
+  reference point at the current attitude over a level runway (:func:`_air_relative`,
+  :func:`_lon_dynamic_pressure`, :func:`_ground_effect_height`, :func:`_aero_coefficients`,
+  :func:`_aero_forces`);
 - propeller thrust T = P g(J) / (n D) with g = eta/J, capped at the static-thrust limit,
   with the Gagg-Ferrar altitude lapse of piston power (Gudmundsson, *General Aviation
-  Aircraft Design*, section 7.2);
+  Aircraft Design*, section 7.2) (:func:`_propulsion`);
 - per gear leg an oleo-pneumatic strut in series with a point-contact tire, massless wheel
   (Milwitzky & Cook, NACA Report 1154; the wheel massless, so the stroke is a first-order
   state, docs/model.md section 9.2): polytropic gas spring, orifice damping with its own
-  rebound coefficient, seal friction, end stops, and a tire with a bottoming spring;
+  rebound coefficient, seal friction, end stops, and a tire with a bottoming spring
+  (:func:`_gear_leg`, :func:`_strut_rate`);
 - tire friction from a relaxation-length (brush/bristle) model per direction
   (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., section 7.2: first-order lateral
   relaxation), saturating on the friction ellipse, so that the tire is a spring at rest
-  (true static friction, brakes hold) and gives slip-based forces when rolling;
+  (true static friction, brakes hold) and gives slip-based forces when rolling
+  (in :func:`_gear_leg`, :func:`friction_caps`);
 - structure-point contact (wingtips, tail, propeller tip) as stiff spring-dampers with
-  sliding friction, so strikes are simulated and reported;
+  sliding friction, so strikes are simulated and reported (:func:`_structure_point`);
 - the rigid-body equations with 3-2-1 Cardan angles over a flat Earth, gravity constant or
-  falling off with the inverse square of the distance to the Earth's centre.
+  falling off with the inverse square of the distance to the Earth's centre
+  (:func:`_gravity_body`, :func:`_linear_acceleration`, :func:`_angular_acceleration`,
+  :func:`_euler_rates`).
 """
 
 from __future__ import annotations
@@ -43,6 +50,11 @@ from terminal_sim_ros.core.units import DEG, G0_MPS2
 
 Arr = npt.NDArray[np.float64]
 IArr = npt.NDArray[np.int64]
+Vec3 = tuple[float, float, float]
+# dcm_body_from_rwy, row-major (b = m @ r): (m00, m01, m02, m10, m11, m12, m20, m21, m22)
+Dcm = tuple[float, float, float, float, float, float, float, float, float]
+# the six coefficients in C_* order
+Coefs = tuple[float, float, float, float, float, float]
 # a[U(i)]: the index as unsigned, so numba emits no negative-index wraparound for it (every
 # index so written is non-negative by construction); in the term sums, whose indices all
 # come from the packed database, the wraparound code was a fifth of the model's time
@@ -387,10 +399,447 @@ def _aero_sums(meta: IArr, tabax: IArr, axmeta: IArr, vals: Arr, term_coef: IArr
     out[0:2 * L.N_COEF] = af[o:o + 2 * L.N_COEF]
 
 
+@njit(cache=True, error_model='numpy', inline='always')
+def _dcm_body_from_rwy(cph: float, sph: float, cth: float, sth: float, cps: float,
+                       sps: float) -> Dcm:
+    """Direction cosines of the body axes in the runway axes from the cosines and sines of
+    the 3-2-1 Cardan angles (Stevens & Lewis, *Aircraft Control and Simulation*, 3rd ed.,
+    eq. 1.3-20, transposed; :func:`terminal_sim_ros.core.frames.dcm_body_from_rwy`)."""
+    return (cth * cps, cth * sps, -sth,
+            sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth,
+            cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _air_relative(m: Dcm, u: float, v: float, w: float, pr: float, qr: float, rr: float,
+                  env: Arr) -> tuple[float, float, float, float, float, float]:
+    """Body-axis velocity and angular rate relative to the air mass: the ground-relative
+    ones minus the wind and the gust rates (given in runway axes) rotated into body axes
+    (Stevens & Lewis section 2.3: the forces depend on the air-relative velocity)."""
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
+    wx = env[L.E_WIND_RWY_MPS]
+    wy = env[L.E_WIND_RWY_MPS + 1]
+    wz = env[L.E_WIND_RWY_MPS + 2]
+    gp = env[L.E_GUST_RATE_RADPS]
+    gq = env[L.E_GUST_RATE_RADPS + 1]
+    gr = env[L.E_GUST_RATE_RADPS + 2]
+    ua = u - (m00 * wx + m01 * wy + m02 * wz)
+    va = v - (m10 * wx + m11 * wy + m12 * wz)
+    wa = w - (m20 * wx + m21 * wy + m22 * wz)
+    pa = pr - (m00 * gp + m01 * gq + m02 * gr)
+    qa = qr - (m10 * gp + m11 * gq + m12 * gr)
+    ra = rr - (m20 * gp + m21 * gq + m22 * gr)
+    return ua, va, wa, pa, qa, ra
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _lon_dynamic_pressure(mode_q: float, beta: float, qbar: float, rho: float,
+                          vuw2: float) -> float:
+    """Dynamic pressure of the lift, drag and pitching moment (the forces in the x-z plane
+    of the stability axes), by ``P_LON_PRESSURE``: the total one (1), the crossflow (u-w)
+    one (2), or (0) the total one blending into the crossflow one from
+    ``BLEND_BETA_START_RAD`` of sideslip over ``BLEND_BETA_WIDTH_RAD`` (smoothstep); a
+    broadside wind then gives side force, not a lift or drag along an ill-defined angle of
+    attack."""
+    if mode_q > 1.5:
+        return 0.5 * rho * vuw2
+    if mode_q > 0.5:
+        return qbar
+    sblend = (abs(beta) - BLEND_BETA_START_RAD) / BLEND_BETA_WIDTH_RAD
+    if sblend <= 0.0:
+        return qbar
+    if sblend >= 1.0:
+        return 0.5 * rho * vuw2
+    sblend = sblend * sblend * (3.0 - 2.0 * sblend)
+    return (1.0 - sblend) * qbar + sblend * 0.5 * rho * vuw2
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _ground_effect_height(p: Arr, h_cg: float, m02: float, m12: float, m22: float,
+                          cgx: float, cgy: float, cgz: float, span: float
+                          ) -> tuple[float, float]:
+    """Height of the aero database's ground-effect reference point over a level runway at
+    the current attitude, and the h/b the tables take: that height over the span (not
+    below 0), or ``P_HB_FREE`` with ground effect off."""
+    gex = p[L.P_GE_REF_M] - cgx
+    gey = p[L.P_GE_REF_M + 1] - cgy
+    gez = p[L.P_GE_REF_M + 2] - cgz
+    h_ge = h_cg - (m02 * gex + m12 * gey + m22 * gez)
+    if p[L.P_GE_ON] > 0.5:
+        hb = h_ge / span
+        if hb < 0.0:
+            hb = 0.0
+    else:
+        hb = p[L.P_HB_FREE]
+    return h_ge, hb
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _aero_coefficients(af: Arr, ai: IArr, act: Arr, alpha: float, beta: float, mach: float,
+                       hb: float, pa: float, qa: float, ra: float, span: float, chord: float,
+                       veff: float) -> tuple[Coefs, Coefs]:
+    """The coefficients (``C_*`` order) of the table database
+    (:mod:`terminal_sim_ros.core.aero`) at these air data, ground effect (h/b), control
+    positions and non-dimensional air-relative rates (``p b / 2V`` and so on, V regularised
+    to ``veff``): those without the alpha-dot terms and those of the alpha-dot terms per
+    unit alpha-dot-hat. The variables go to the head of the float array, the located axes
+    and weights after them (layout ``AF_``, ``AI_``)."""
+    af[L.V_ALPHA_RAD] = alpha
+    af[L.V_BETA_RAD] = beta
+    af[L.V_MACH] = mach
+    af[L.V_FLAP_RAD] = act[L.A_FLAP_RAD]
+    af[L.V_HB] = hb
+    af[L.V_ELEVATOR_RAD] = act[L.A_ELEVATOR_RAD]
+    af[L.V_AILERON_RAD] = act[L.A_AILERON_RAD]
+    af[L.V_RUDDER_RAD] = act[L.A_RUDDER_RAD]
+    af[L.V_PHAT] = pa * span / (2.0 * veff)
+    af[L.V_QHAT] = qa * chord / (2.0 * veff)
+    af[L.V_RHAT] = ra * span / (2.0 * veff)
+    af[L.V_ALPHADOT_HAT] = 0.0
+    af[L.V_ONE] = 1.0
+    af[L.V_ADVANCE_RATIO] = 0.0
+    o_sums = ai[L.AI_SUMS]
+    locate_axes_flat(ai, ai[L.AI_AXMETA], ai[L.AI_N_AXES], af, af, ai, L.AI_INDICES, af,
+                     L.AF_WEIGHTS)
+    _term_sums(af, ai)
+    o_ad = o_sums + L.N_COEF
+    return ((af[o_sums + L.C_LIFT], af[o_sums + L.C_DRAG], af[o_sums + L.C_SIDE],
+             af[o_sums + L.C_ROLL], af[o_sums + L.C_PITCH], af[o_sums + L.C_YAW]),
+            (af[o_ad + L.C_LIFT], af[o_ad + L.C_DRAG], af[o_ad + L.C_SIDE],
+             af[o_ad + L.C_ROLL], af[o_ad + L.C_PITCH], af[o_ad + L.C_YAW]))
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _aero_forces(c: Coefs, qbar: float, qbar_uw: float, area: float, span: float,
+                 chord: float, ca: float, sa: float, mrx: float, mry: float, mrz: float
+                 ) -> tuple[float, float, float, float, float, float]:
+    """Aerodynamic force and moment about the CG in body axes from the coefficients: lift
+    and drag in the stability axes rotated by alpha (Stevens & Lewis section 2.3), the
+    moment about the moment reference point ``mr`` (from the CG) plus the force's moment
+    about the CG. Lift, drag and pitching moment take ``qbar_uw``
+    (:func:`_lon_dynamic_pressure`)."""
+    c_lift, c_drag, c_side, c_roll, c_pitch, c_yaw = c
+    lift = qbar_uw * area * c_lift
+    drag = qbar_uw * area * c_drag
+    side = qbar * area * c_side
+    fax = -drag * ca + lift * sa
+    fay = side
+    faz = -drag * sa - lift * ca
+    mmx, mmy, mmz = _cross(mrx, mry, mrz, fax, fay, faz)
+    max_ = qbar * area * span * c_roll + mmx
+    may = qbar_uw * area * chord * c_pitch + mmy
+    maz = qbar * area * span * c_yaw + mmz
+    return fax, fay, faz, max_, may, maz
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _propulsion(af: Arr, ai: IArr, p: Arr, act: Arr, rho: float, ua: float, va: float,
+                wa: float, cgx: float, cgy: float, cgz: float
+                ) -> tuple[float, float, float, float, float, float, float]:
+    """Propeller thrust and its force and moment about the CG in body axes:
+    ``T = P g(J) / (n D)``, ``g = eta / J`` the propeller table at the advance ratio of the
+    axial air speed, capped at the static-thrust limit; shaft power from the throttle
+    between idle and full, with the Gagg-Ferrar lapse of piston power with the density
+    ratio (Gudmundsson, *General Aviation Aircraft Design*, section 7.2). No engine
+    (``P_PROP_TABLE`` -1): no thrust. Returns ``(T, force, moment)``."""
+    thrust = 0.0
+    prop_t = int(p[L.P_PROP_TABLE])
+    if prop_t >= 0:
+        sigma = rho / RHO_SL_TABULATED_KGPM3
+        lapse = (sigma - GAGG_FERRAR_OFFSET) / (1.0 - GAGG_FERRAR_OFFSET)
+        if lapse < 0.0:
+            lapse = 0.0
+        idle = p[L.P_IDLE_FRACTION]
+        power = p[L.P_ENGINE_POWER_W] * (idle + (1.0 - idle) * act[L.A_THROTTLE]) * lapse
+        nd = p[L.P_PROP_REV_PER_S] * p[L.P_PROP_DIAMETER_M]
+        v_axial = ua * p[L.P_THRUST_AXIS] + va * p[L.P_THRUST_AXIS + 1] \
+            + wa * p[L.P_THRUST_AXIS + 2]
+        if v_axial < 0.0:
+            v_axial = 0.0
+        af[L.V_ADVANCE_RATIO] = v_axial / nd
+        thrust = power * interp_row(ai, ai[L.AI_META] + META_WIDTH * prop_t, af, af, af) / nd
+        if thrust > p[L.P_STATIC_THRUST_N]:
+            thrust = p[L.P_STATIC_THRUST_N]
+    tx = thrust * p[L.P_THRUST_AXIS]
+    ty = thrust * p[L.P_THRUST_AXIS + 1]
+    tz = thrust * p[L.P_THRUST_AXIS + 2]
+    trx = p[L.P_THRUST_POINT_M] - cgx
+    try_ = p[L.P_THRUST_POINT_M + 1] - cgy
+    trz = p[L.P_THRUST_POINT_M + 2] - cgz
+    tmx, tmy, tmz = _cross(trx, try_, trz, tx, ty, tz)
+    return thrust, tx, ty, tz, tmx, tmy, tmz
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _gear_leg(i: int, x: Arr, act: Arr, p: Arr, xdot: Arr, y: Arr, want_out: bool, m: Dcm,
+              cgx: float, cgy: float, cgz: float, pr: float, qr: float, rr: float,
+              vnx: float, vny: float, vnz: float
+              ) -> tuple[float, float, float, float, float, float]:
+    """Gear leg ``i``: its state derivatives into ``xdot`` (stroke rate, tire deflection
+    rates), its outputs into ``y`` if ``want_out``, and its ground force and moment about
+    the CG in body axes (returned).
+
+    An oleo-pneumatic strut in series with a point-contact tire, massless wheel (Milwitzky
+    & Cook, NACA Report 1154; the massless-wheel first-order strut of
+    ``reference/models.md`` section 1.2): the stroke rate balances the strut and tire
+    forces (:func:`_strut_rate`). The tire's friction comes from a relaxation-length
+    (brush/bristle) model per direction (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed.,
+    section 7.2: first-order lateral relaxation) along and across the wheel's heading on the
+    ground, saturating on the friction ellipse (:func:`friction_caps`). Off the ground the
+    deflection states relax to zero with ``TIRE_UNLOADED_TAU_S``. ``vn`` is the CG's
+    ground velocity in runway axes.
+    """
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
+    o = L.P_LEG0 + L.NP_LEG * i
+    xi = L.X_LEG0 + L.NX_LEG * i
+    s = x[xi + L.XL_STROKE_M]
+    stroke = p[o + L.LP_STROKE_M]
+    if s < 0.0:
+        s = 0.0
+    elif s > stroke:
+        s = stroke
+    ex = p[o + L.LP_AXIS]
+    ey = p[o + L.LP_AXIS + 1]
+    ez = p[o + L.LP_AXIS + 2]
+    # extended contact point relative to the CG, and the tire point at this stroke
+    rax = p[o + L.LP_ATTACH_M] - cgx
+    ray = p[o + L.LP_ATTACH_M + 1] - cgy
+    raz = p[o + L.LP_ATTACH_M + 2] - cgz
+    rcx = rax + s * ex
+    rcy = ray + s * ey
+    rcz = raz + s * ez
+    # vertical (runway z) components
+    ez_rwy = m02 * ex + m12 * ey + m22 * ez
+    c_axis = -ez_rwy
+    if c_axis < C_AXIS_MIN:
+        c_axis = C_AXIS_MIN
+    pen_ext = x[L.X_Z_RWY_M] + m02 * rax + m12 * ray + m22 * raz
+    tire_defl = pen_ext - s * c_axis
+    # velocity of the extended point (rigid with the body)
+    wrx, wry, wrz = _cross(pr, qr, rr, rax, ray, raz)
+    pen_rate = vnz + m02 * wrx + m12 * wry + m22 * wrz
+    in_contact = tire_defl > 0.0
+    zx = x[xi + L.XL_TIRE_X_M]
+    zy = x[xi + L.XL_TIRE_Y_M]
+    f_long = 0.0
+    f_lat = 0.0
+    hx = 1.0
+    hy = 0.0
+    lx = 0.0
+    ly = 1.0
+    solve = in_contact or not s <= 0.0
+    gas = _gas_force(p, o, s)[0] if solve or want_out else 0.0
+    if not solve:
+        # airborne with the strut on its extension stop: nothing to solve
+        sdot = 0.0
+        f_n = 0.0
+        zxd = -zx / TIRE_UNLOADED_TAU_S
+        zyd = -zy / TIRE_UNLOADED_TAU_S
+    else:
+        # outputs not wanted: y holds those of a nearby state (the integrator's first
+        # stage of this step), whose stroke rate starts the solve
+        start = math.nan if want_out else y[L.Y_LEG0 + L.NY_LEG * i + L.YL_STROKE_RATE_MPS]
+        sdot, f_n = _strut_rate(p, o, s, gas, c_axis, tire_defl, pen_rate, start)
+        # contact-point velocity (tire point) in runway axes
+        wcx, wcy, wcz = _cross(pr, qr, rr, rcx, rcy, rcz)
+        wcx += sdot * ex
+        wcy += sdot * ey
+        wcz += sdot * ez
+        vcx = vnx + m00 * wcx + m10 * wcy + m20 * wcz
+        vcy = vny + m01 * wcx + m11 * wcy + m21 * wcz
+        # wheel heading on the ground
+        steer = act[L.A_STEER_RAD] if p[o + L.LP_STEERABLE] > 0.5 else 0.0
+        if steer == 0.0:
+            # cos and sin of (signed) zero, exactly
+            cst = 1.0
+            sst = steer
+        else:
+            cst, sst = math.cos(steer), math.sin(steer)
+        hx = m00 * cst + m10 * sst
+        hy = m01 * cst + m11 * sst
+        hn = math.sqrt(hx * hx + hy * hy)
+        if hn < 1e-9:
+            hx, hy = 1.0, 0.0
+        else:
+            hx /= hn
+            hy /= hn
+        lx = -hy
+        ly = hx
+        v_long = vcx * hx + vcy * hy
+        v_lat = vcx * lx + vcy * ly
+        sig_x = p[o + L.LP_RELAX_X_M]
+        sig_y = p[o + L.LP_RELAX_Y_M]
+        if in_contact:
+            zxd = v_long - abs(v_long) * zx / sig_x
+            zyd = v_lat - abs(v_long) * zy / sig_y
+            cap_x, cap_y = friction_caps(p, o, act)
+            dmp = p[o + L.LP_FRICTION_DAMPING]
+            mux = p[o + L.LP_LONG_STIFFNESS] * zx / sig_x + dmp * zxd
+            muy = p[o + L.LP_CORNERING] * zy / sig_y + dmp * zyd
+            # rolling resistance or brake limit the longitudinal force alone; the
+            # combined force stays within the tire's friction circle (mu_peak)
+            if mux > cap_x:
+                mux = cap_x
+            elif mux < -cap_x:
+                mux = -cap_x
+            ell = (mux / cap_y) ** 2 + (muy / cap_y) ** 2
+            if ell > 1.0:
+                sc = 1.0 / math.sqrt(ell)
+                mux *= sc
+                muy *= sc
+            f_long = -mux * f_n
+            f_lat = -muy * f_n
+        else:
+            zxd = -zx / TIRE_UNLOADED_TAU_S
+            zyd = -zy / TIRE_UNLOADED_TAU_S
+    xdot[xi + L.XL_STROKE_M] = sdot
+    xdot[xi + L.XL_TIRE_X_M] = zxd
+    xdot[xi + L.XL_TIRE_Y_M] = zyd
+    # ground force in runway axes, then body axes
+    gfx = f_long * hx + f_lat * lx
+    gfy = f_long * hy + f_lat * ly
+    gfz = -f_n
+    bfx = m00 * gfx + m01 * gfy + m02 * gfz
+    bfy = m10 * gfx + m11 * gfy + m12 * gfz
+    bfz = m20 * gfx + m21 * gfy + m22 * gfz
+    bmx, bmy, bmz = _cross(rcx, rcy, rcz, bfx, bfy, bfz)
+    if want_out:
+        yo = L.Y_LEG0 + L.NY_LEG * i
+        y[yo + L.YL_STROKE_M] = s
+        y[yo + L.YL_STROKE_RATE_MPS] = sdot
+        y[yo + L.YL_STRUT_FORCE_N] = f_n * c_axis if in_contact else gas
+        y[yo + L.YL_TIRE_DEFLECTION_M] = tire_defl if in_contact else 0.0
+        y[yo + L.YL_FORCE_VERTICAL_N] = f_n
+        y[yo + L.YL_FORCE_LONG_N] = f_long
+        y[yo + L.YL_FORCE_LAT_N] = f_lat
+        y[yo + L.YL_CONTACT] = 1.0 if in_contact else 0.0
+        y[yo + L.YL_FORCE_BODY_N] = bfx
+        y[yo + L.YL_FORCE_BODY_N + 1] = bfy
+        y[yo + L.YL_FORCE_BODY_N + 2] = bfz
+        y[yo + L.YL_POINT_RWY_M] = x[L.X_X_RWY_M] + m00 * rcx + m10 * rcy + m20 * rcz
+        y[yo + L.YL_POINT_RWY_M + 1] = x[L.X_Y_RWY_M] + m01 * rcx + m11 * rcy + m21 * rcz
+        y[yo + L.YL_POINT_RWY_M + 2] = tire_defl
+    return bfx, bfy, bfz, bmx, bmy, bmz
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _structure_point(j: int, n_legs: int, x: Arr, p: Arr, y: Arr, want_out: bool, m: Dcm,
+                     cgx: float, cgy: float, cgz: float, pr: float, qr: float, rr: float,
+                     vnx: float, vny: float, vnz: float
+                     ) -> tuple[float, float, float, float, float, float]:
+    """Structure point ``j`` (wingtip, tail, propeller tip): below the runway a stiff
+    spring-damper normal force, never pulling, with sliding friction ``mu tanh(v /
+    POINT_SLIDE_SPEED_MPS)`` against its horizontal velocity, so strikes are simulated and
+    reported. Its outputs into ``y`` if ``want_out``; returns its ground force and moment
+    about the CG in body axes (zero off the ground)."""
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
+    o = L.P_LEG0 + L.NP_LEG * n_legs + L.NP_POINT * j
+    rpx = p[o + L.SP_POINT_M] - cgx
+    rpy = p[o + L.SP_POINT_M + 1] - cgy
+    rpz = p[o + L.SP_POINT_M + 2] - cgz
+    pen = x[L.X_Z_RWY_M] + m02 * rpx + m12 * rpy + m22 * rpz
+    f_n = 0.0
+    bfx = 0.0
+    bfy = 0.0
+    bfz = 0.0
+    bmx = 0.0
+    bmy = 0.0
+    bmz = 0.0
+    if pen > 0.0:
+        wpx, wpy, wpz = _cross(pr, qr, rr, rpx, rpy, rpz)
+        vpx = vnx + m00 * wpx + m10 * wpy + m20 * wpz
+        vpy = vny + m01 * wpx + m11 * wpy + m21 * wpz
+        vpz = vnz + m02 * wpx + m12 * wpy + m22 * wpz
+        f_n = p[o + L.SP_STIFFNESS] * pen + p[o + L.SP_DAMPING] * vpz
+        if f_n < 0.0:
+            f_n = 0.0
+        vh = math.sqrt(vpx * vpx + vpy * vpy)
+        gfx = 0.0
+        gfy = 0.0
+        if vh > 1e-9:
+            mu = p[o + L.SP_MU] * math.tanh(vh / POINT_SLIDE_SPEED_MPS)
+            gfx = -mu * f_n * vpx / vh
+            gfy = -mu * f_n * vpy / vh
+        gfz = -f_n
+        bfx = m00 * gfx + m01 * gfy + m02 * gfz
+        bfy = m10 * gfx + m11 * gfy + m12 * gfz
+        bfz = m20 * gfx + m21 * gfy + m22 * gfz
+        bmx, bmy, bmz = _cross(rpx, rpy, rpz, bfx, bfy, bfz)
+    if want_out:
+        yo = L.Y_LEG0 + L.NY_LEG * n_legs + L.NY_POINT * j
+        y[yo + L.YP_CLEARANCE_M] = -pen
+        y[yo + L.YP_FORCE_N] = f_n
+        y[yo + L.YP_POINT_RWY_M] = x[L.X_X_RWY_M] + m00 * rpx + m10 * rpy + m20 * rpz
+        y[yo + L.YP_POINT_RWY_M + 1] = x[L.X_Y_RWY_M] + m01 * rpx + m11 * rpy + m21 * rpz
+        y[yo + L.YP_POINT_RWY_M + 2] = x[L.X_Z_RWY_M] + m02 * rpx + m12 * rpy + m22 * rpz
+    return bfx, bfy, bfz, bmx, bmy, bmz
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _gravity_body(p: Arr, altitude: float, m02: float, m12: float, m22: float) -> Vec3:
+    """Gravity in body axes: ``P_GRAVITY_MPS2`` down the runway's z axis (a flat Earth),
+    constant or (``P_GRAVITY_MODEL`` 1) falling off with the inverse square of the distance
+    to the Earth's centre."""
+    g = p[L.P_GRAVITY_MPS2]
+    if p[L.P_GRAVITY_MODEL] > 0.5:
+        re = p[L.P_EARTH_RADIUS_M]
+        g = g * (re / (re + altitude)) ** 2
+    return m02 * g, m12 * g, m22 * g
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _linear_acceleration(fx: float, fy: float, fz: float, mass: float, gbx: float,
+                         gby: float, gbz: float, u: float, v: float, w: float, pr: float,
+                         qr: float, rr: float) -> Vec3:
+    """Body-axis velocity rates of the rigid body from the force (without gravity) and
+    gravity in body axes: ``vdot = F / m + g - omega x v`` (Stevens & Lewis, flat-Earth
+    force equations in body axes)."""
+    udot = fx / mass + gbx + rr * v - qr * w
+    vdot = fy / mass + gby + pr * w - rr * u
+    wdot = fz / mass + gbz + qr * u - pr * v
+    return udot, vdot, wdot
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _angular_acceleration(mx: float, my: float, mz: float, ixx: float, iyy: float,
+                          izz: float, ixz: float, pr: float, qr: float, rr: float) -> Vec3:
+    """Body angular acceleration from the moment about the CG: Euler's equations of a body
+    symmetric about its x-z plane, with Ixz (Stevens & Lewis eq. 1.7-18)."""
+    gam = ixx * izz - ixz * ixz
+    hx = ixx * pr - ixz * rr
+    hy = iyy * qr
+    hz = izz * rr - ixz * pr
+    cx, cy, cz = _cross(pr, qr, rr, hx, hy, hz)
+    rx = mx - cx
+    ry = my - cy
+    rz = mz - cz
+    pdot = (izz * rx + ixz * rz) / gam
+    qdot = ry / iyy
+    rdot = (ixz * rx + ixx * rz) / gam
+    return pdot, qdot, rdot
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def _euler_rates(pr: float, qr: float, rr: float, cph: float, sph: float, cth: float,
+                 sth: float) -> Vec3:
+    """Rates of the 3-2-1 Cardan angles phi, theta, psi from the body rates (singular at
+    theta = +-90 deg)."""
+    tth = sth / cth
+    return (pr + (qr * sph + rr * cph) * tth, qr * cph - rr * sph,
+            (qr * sph + rr * cph) / cth)
+
+
 @njit(**HOT_PATH)
 def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr, y: Arr,
                 want_out: bool) -> None:
     """Time derivative of the state ``x`` into ``xdot``; outputs into ``y`` if asked.
+
+    The sum, in body axes about the actual CG, of the subsystems: aerodynamics
+    (:func:`_air_relative`, :func:`_aero_coefficients`, :func:`_aero_forces`), propulsion
+    (:func:`_propulsion`), each gear leg (:func:`_gear_leg`), each structure point
+    (:func:`_structure_point`) and gravity, into the rigid-body equations
+    (:func:`_linear_acceleration`, :func:`_angular_acceleration`, :func:`_euler_rates`).
+    The subsystems are inlined: one compiled function, as if written in one piece.
 
     Args:
         x: continuous state (layout in :mod:`terminal_sim_ros.core.layout`).
@@ -429,129 +878,29 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     cph, sph = math.cos(phi), math.sin(phi)
     cth, sth = math.cos(theta), math.sin(theta)
     cps, sps = math.cos(psi), math.sin(psi)
-    # dcm_body_from_rwy rows (b = m @ r)
-    m00 = cth * cps
-    m01 = cth * sps
-    m02 = -sth
-    m10 = sph * sth * cps - cph * sps
-    m11 = sph * sth * sps + cph * cps
-    m12 = sph * cth
-    m20 = cph * sth * cps + sph * sps
-    m21 = cph * sth * sps - sph * cps
-    m22 = cph * cth
+    m = _dcm_body_from_rwy(cph, sph, cth, sth, cps, sps)
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
 
     h_cg = -x[L.X_Z_RWY_M]
     altitude = p[L.P_RUNWAY_ELEVATION_M] + h_cg
     _, _, rho, a_sound = isa(altitude, p[L.P_DT_ISA_K])
 
-    # ---- air-relative velocity and air data ---------------------------------------------
-    wx = env[L.E_WIND_RWY_MPS]
-    wy = env[L.E_WIND_RWY_MPS + 1]
-    wz = env[L.E_WIND_RWY_MPS + 2]
-    gp = env[L.E_GUST_RATE_RADPS]
-    gq = env[L.E_GUST_RATE_RADPS + 1]
-    gr = env[L.E_GUST_RATE_RADPS + 2]
-    ua = u - (m00 * wx + m01 * wy + m02 * wz)
-    va = v - (m10 * wx + m11 * wy + m12 * wz)
-    wa = w - (m20 * wx + m21 * wy + m22 * wz)
-    pa = pr - (m00 * gp + m01 * gq + m02 * gr)
-    qa = qr - (m10 * gp + m11 * gq + m12 * gr)
-    ra = rr - (m20 * gp + m21 * gq + m22 * gr)
+    # ---- aerodynamic coefficients ---------------------------------------------------------
+    ua, va, wa, pa, qa, ra = _air_relative(m, u, v, w, pr, qr, rr, env)
     vuw2, vt2, vt, alpha, beta, qbar, mach = air_data(ua, va, wa, rho, a_sound)
-    # lift, drag and pitching moment (the forces in the x-z plane of the stability axes):
-    # total dynamic pressure, crossflow (u-w) one, or the total one blending into the
-    # crossflow one between 30 and 60 deg of sideslip (smoothstep); a broadside wind then
-    # gives side force, not a lift or drag along an ill-defined angle of attack
-    mode_q = p[L.P_LON_PRESSURE]
-    if mode_q > 1.5:
-        qbar_uw = 0.5 * rho * vuw2
-    elif mode_q > 0.5:
-        qbar_uw = qbar
-    else:
-        sblend = (abs(beta) - BLEND_BETA_START_RAD) / BLEND_BETA_WIDTH_RAD
-        if sblend <= 0.0:
-            qbar_uw = qbar
-        elif sblend >= 1.0:
-            qbar_uw = 0.5 * rho * vuw2
-        else:
-            sblend = sblend * sblend * (3.0 - 2.0 * sblend)
-            qbar_uw = (1.0 - sblend) * qbar + sblend * 0.5 * rho * vuw2
+    qbar_uw = _lon_dynamic_pressure(p[L.P_LON_PRESSURE], beta, qbar, rho, vuw2)
     vmin = p[L.P_V_MIN_MPS]
     veff = math.sqrt(vt2 + vmin * vmin)
     span = p[L.P_SPAN_M]
     chord = p[L.P_CHORD_M]
     area = p[L.P_AREA_M2]
+    h_ge, hb = _ground_effect_height(p, h_cg, m02, m12, m22, cgx, cgy, cgz, span)
+    c, ad = _aero_coefficients(af, ai, act, alpha, beta, mach, hb, pa, qa, ra, span, chord,
+                               veff)
 
-    # ground effect: height of the database's reference point over the runway
-    gex = p[L.P_GE_REF_M] - cgx
-    gey = p[L.P_GE_REF_M + 1] - cgy
-    gez = p[L.P_GE_REF_M + 2] - cgz
-    h_ge = h_cg - (m02 * gex + m12 * gey + m22 * gez)
-    if p[L.P_GE_ON] > 0.5:
-        hb = h_ge / span
-        if hb < 0.0:
-            hb = 0.0
-    else:
-        hb = p[L.P_HB_FREE]
-
-    # aero variables at the head of the float array, then the axis weights and the sums
-    af[L.V_ALPHA_RAD] = alpha
-    af[L.V_BETA_RAD] = beta
-    af[L.V_MACH] = mach
-    af[L.V_FLAP_RAD] = act[L.A_FLAP_RAD]
-    af[L.V_HB] = hb
-    af[L.V_ELEVATOR_RAD] = act[L.A_ELEVATOR_RAD]
-    af[L.V_AILERON_RAD] = act[L.A_AILERON_RAD]
-    af[L.V_RUDDER_RAD] = act[L.A_RUDDER_RAD]
-    af[L.V_PHAT] = pa * span / (2.0 * veff)
-    af[L.V_QHAT] = qa * chord / (2.0 * veff)
-    af[L.V_RHAT] = ra * span / (2.0 * veff)
-    af[L.V_ALPHADOT_HAT] = 0.0
-    af[L.V_ONE] = 1.0
-    af[L.V_ADVANCE_RATIO] = 0.0
-    o_sums = ai[L.AI_SUMS]
-    locate_axes_flat(ai, ai[L.AI_AXMETA], ai[L.AI_N_AXES], af, af, ai, L.AI_INDICES, af,
-                     L.AF_WEIGHTS)
-    _term_sums(af, ai)
-    c_lift = af[o_sums + L.C_LIFT]
-    c_drag = af[o_sums + L.C_DRAG]
-    c_side = af[o_sums + L.C_SIDE]
-    c_roll = af[o_sums + L.C_ROLL]
-    c_pitch = af[o_sums + L.C_PITCH]
-    c_yaw = af[o_sums + L.C_YAW]
-    ad_lift = af[o_sums + L.N_COEF + L.C_LIFT]
-    ad_drag = af[o_sums + L.N_COEF + L.C_DRAG]
-    ad_side = af[o_sums + L.N_COEF + L.C_SIDE]
-    ad_roll = af[o_sums + L.N_COEF + L.C_ROLL]
-    ad_pitch = af[o_sums + L.N_COEF + L.C_PITCH]
-    ad_yaw = af[o_sums + L.N_COEF + L.C_YAW]
-
-    # ---- thrust -------------------------------------------------------------------------
-    thrust = 0.0
-    prop_t = int(p[L.P_PROP_TABLE])
-    if prop_t >= 0:
-        sigma = rho / RHO_SL_TABULATED_KGPM3
-        lapse = (sigma - GAGG_FERRAR_OFFSET) / (1.0 - GAGG_FERRAR_OFFSET)
-        if lapse < 0.0:
-            lapse = 0.0
-        idle = p[L.P_IDLE_FRACTION]
-        power = p[L.P_ENGINE_POWER_W] * (idle + (1.0 - idle) * act[L.A_THROTTLE]) * lapse
-        nd = p[L.P_PROP_REV_PER_S] * p[L.P_PROP_DIAMETER_M]
-        v_axial = ua * p[L.P_THRUST_AXIS] + va * p[L.P_THRUST_AXIS + 1] \
-            + wa * p[L.P_THRUST_AXIS + 2]
-        if v_axial < 0.0:
-            v_axial = 0.0
-        af[L.V_ADVANCE_RATIO] = v_axial / nd
-        thrust = power * interp_row(ai, ai[L.AI_META] + META_WIDTH * prop_t, af, af, af) / nd
-        if thrust > p[L.P_STATIC_THRUST_N]:
-            thrust = p[L.P_STATIC_THRUST_N]
-    tx = thrust * p[L.P_THRUST_AXIS]
-    ty = thrust * p[L.P_THRUST_AXIS + 1]
-    tz = thrust * p[L.P_THRUST_AXIS + 2]
-    trx = p[L.P_THRUST_POINT_M] - cgx
-    try_ = p[L.P_THRUST_POINT_M + 1] - cgy
-    trz = p[L.P_THRUST_POINT_M + 2] - cgz
-    tmx, tmy, tmz = _cross(trx, try_, trz, tx, ty, tz)
+    # ---- propulsion -----------------------------------------------------------------------
+    thrust, tx, ty, tz, tmx, tmy, tmz = _propulsion(af, ai, p, act, rho, ua, va, wa,
+                                                    cgx, cgy, cgz)
 
     # ---- ground: gear legs and structure points ----------------------------------------
     # ground velocity of the CG in runway axes (transpose of m)
@@ -565,197 +914,34 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
     mgy = 0.0
     mgz = 0.0
     for i in range(n_legs):
-        o = L.P_LEG0 + L.NP_LEG * i
-        xi = L.X_LEG0 + L.NX_LEG * i
-        s = x[xi + L.XL_STROKE_M]
-        stroke = p[o + L.LP_STROKE_M]
-        if s < 0.0:
-            s = 0.0
-        elif s > stroke:
-            s = stroke
-        ex = p[o + L.LP_AXIS]
-        ey = p[o + L.LP_AXIS + 1]
-        ez = p[o + L.LP_AXIS + 2]
-        # extended contact point relative to the CG, and the tire point at this stroke
-        rax = p[o + L.LP_ATTACH_M] - cgx
-        ray = p[o + L.LP_ATTACH_M + 1] - cgy
-        raz = p[o + L.LP_ATTACH_M + 2] - cgz
-        rcx = rax + s * ex
-        rcy = ray + s * ey
-        rcz = raz + s * ez
-        # vertical (runway z) components
-        ez_rwy = m02 * ex + m12 * ey + m22 * ez
-        c_axis = -ez_rwy
-        if c_axis < C_AXIS_MIN:
-            c_axis = C_AXIS_MIN
-        pen_ext = x[L.X_Z_RWY_M] + m02 * rax + m12 * ray + m22 * raz
-        tire_defl = pen_ext - s * c_axis
-        # velocity of the extended point (rigid with the body)
-        wrx, wry, wrz = _cross(pr, qr, rr, rax, ray, raz)
-        pen_rate = vnz + m02 * wrx + m12 * wry + m22 * wrz
-        in_contact = tire_defl > 0.0
-        zx = x[xi + L.XL_TIRE_X_M]
-        zy = x[xi + L.XL_TIRE_Y_M]
-        f_long = 0.0
-        f_lat = 0.0
-        hx = 1.0
-        hy = 0.0
-        lx = 0.0
-        ly = 1.0
-        solve = in_contact or not s <= 0.0
-        gas = _gas_force(p, o, s)[0] if solve or want_out else 0.0
-        if not solve:
-            # airborne with the strut on its extension stop: nothing to solve
-            sdot = 0.0
-            f_n = 0.0
-            zxd = -zx / TIRE_UNLOADED_TAU_S
-            zyd = -zy / TIRE_UNLOADED_TAU_S
-        else:
-            # outputs not wanted: y holds those of a nearby state (the integrator's first
-            # stage of this step), whose stroke rate starts the solve
-            start = math.nan if want_out else y[L.Y_LEG0 + L.NY_LEG * i + L.YL_STROKE_RATE_MPS]
-            sdot, f_n = _strut_rate(p, o, s, gas, c_axis, tire_defl, pen_rate, start)
-            # contact-point velocity (tire point) in runway axes
-            wcx, wcy, wcz = _cross(pr, qr, rr, rcx, rcy, rcz)
-            wcx += sdot * ex
-            wcy += sdot * ey
-            wcz += sdot * ez
-            vcx = vnx + m00 * wcx + m10 * wcy + m20 * wcz
-            vcy = vny + m01 * wcx + m11 * wcy + m21 * wcz
-            # wheel heading on the ground
-            steer = act[L.A_STEER_RAD] if p[o + L.LP_STEERABLE] > 0.5 else 0.0
-            if steer == 0.0:
-                # cos and sin of (signed) zero, exactly
-                cst = 1.0
-                sst = steer
-            else:
-                cst, sst = math.cos(steer), math.sin(steer)
-            hx = m00 * cst + m10 * sst
-            hy = m01 * cst + m11 * sst
-            hn = math.sqrt(hx * hx + hy * hy)
-            if hn < 1e-9:
-                hx, hy = 1.0, 0.0
-            else:
-                hx /= hn
-                hy /= hn
-            lx = -hy
-            ly = hx
-            v_long = vcx * hx + vcy * hy
-            v_lat = vcx * lx + vcy * ly
-            sig_x = p[o + L.LP_RELAX_X_M]
-            sig_y = p[o + L.LP_RELAX_Y_M]
-            if in_contact:
-                zxd = v_long - abs(v_long) * zx / sig_x
-                zyd = v_lat - abs(v_long) * zy / sig_y
-                cap_x, cap_y = friction_caps(p, o, act)
-                dmp = p[o + L.LP_FRICTION_DAMPING]
-                mux = p[o + L.LP_LONG_STIFFNESS] * zx / sig_x + dmp * zxd
-                muy = p[o + L.LP_CORNERING] * zy / sig_y + dmp * zyd
-                # rolling resistance or brake limit the longitudinal force alone; the
-                # combined force stays within the tire's friction circle (mu_peak)
-                if mux > cap_x:
-                    mux = cap_x
-                elif mux < -cap_x:
-                    mux = -cap_x
-                ell = (mux / cap_y) ** 2 + (muy / cap_y) ** 2
-                if ell > 1.0:
-                    sc = 1.0 / math.sqrt(ell)
-                    mux *= sc
-                    muy *= sc
-                f_long = -mux * f_n
-                f_lat = -muy * f_n
-            else:
-                zxd = -zx / TIRE_UNLOADED_TAU_S
-                zyd = -zy / TIRE_UNLOADED_TAU_S
-        xdot[xi + L.XL_STROKE_M] = sdot
-        xdot[xi + L.XL_TIRE_X_M] = zxd
-        xdot[xi + L.XL_TIRE_Y_M] = zyd
-        # ground force in runway axes, then body axes
-        gfx = f_long * hx + f_lat * lx
-        gfy = f_long * hy + f_lat * ly
-        gfz = -f_n
-        bfx = m00 * gfx + m01 * gfy + m02 * gfz
-        bfy = m10 * gfx + m11 * gfy + m12 * gfz
-        bfz = m20 * gfx + m21 * gfy + m22 * gfz
-        bmx, bmy, bmz = _cross(rcx, rcy, rcz, bfx, bfy, bfz)
+        bfx, bfy, bfz, bmx, bmy, bmz = _gear_leg(i, x, act, p, xdot, y, want_out, m,
+                                                 cgx, cgy, cgz, pr, qr, rr, vnx, vny, vnz)
         fgx += bfx
         fgy += bfy
         fgz += bfz
         mgx += bmx
         mgy += bmy
         mgz += bmz
-        if want_out:
-            yo = L.Y_LEG0 + L.NY_LEG * i
-            y[yo + L.YL_STROKE_M] = s
-            y[yo + L.YL_STROKE_RATE_MPS] = sdot
-            y[yo + L.YL_STRUT_FORCE_N] = f_n * c_axis if in_contact else gas
-            y[yo + L.YL_TIRE_DEFLECTION_M] = tire_defl if in_contact else 0.0
-            y[yo + L.YL_FORCE_VERTICAL_N] = f_n
-            y[yo + L.YL_FORCE_LONG_N] = f_long
-            y[yo + L.YL_FORCE_LAT_N] = f_lat
-            y[yo + L.YL_CONTACT] = 1.0 if in_contact else 0.0
-            y[yo + L.YL_FORCE_BODY_N] = bfx
-            y[yo + L.YL_FORCE_BODY_N + 1] = bfy
-            y[yo + L.YL_FORCE_BODY_N + 2] = bfz
-            y[yo + L.YL_POINT_RWY_M] = x[L.X_X_RWY_M] + m00 * rcx + m10 * rcy + m20 * rcz
-            y[yo + L.YL_POINT_RWY_M + 1] = x[L.X_Y_RWY_M] + m01 * rcx + m11 * rcy + m21 * rcz
-            y[yo + L.YL_POINT_RWY_M + 2] = tire_defl
-    pbase = L.P_LEG0 + L.NP_LEG * n_legs
     for j in range(n_points):
-        o = pbase + L.NP_POINT * j
-        rpx = p[o + L.SP_POINT_M] - cgx
-        rpy = p[o + L.SP_POINT_M + 1] - cgy
-        rpz = p[o + L.SP_POINT_M + 2] - cgz
-        pen = x[L.X_Z_RWY_M] + m02 * rpx + m12 * rpy + m22 * rpz
-        f_n = 0.0
-        if pen > 0.0:
-            wpx, wpy, wpz = _cross(pr, qr, rr, rpx, rpy, rpz)
-            vpx = vnx + m00 * wpx + m10 * wpy + m20 * wpz
-            vpy = vny + m01 * wpx + m11 * wpy + m21 * wpz
-            vpz = vnz + m02 * wpx + m12 * wpy + m22 * wpz
-            f_n = p[o + L.SP_STIFFNESS] * pen + p[o + L.SP_DAMPING] * vpz
-            if f_n < 0.0:
-                f_n = 0.0
-            vh = math.sqrt(vpx * vpx + vpy * vpy)
-            gfx = 0.0
-            gfy = 0.0
-            if vh > 1e-9:
-                mu = p[o + L.SP_MU] * math.tanh(vh / POINT_SLIDE_SPEED_MPS)
-                gfx = -mu * f_n * vpx / vh
-                gfy = -mu * f_n * vpy / vh
-            gfz = -f_n
-            bfx = m00 * gfx + m01 * gfy + m02 * gfz
-            bfy = m10 * gfx + m11 * gfy + m12 * gfz
-            bfz = m20 * gfx + m21 * gfy + m22 * gfz
-            bmx, bmy, bmz = _cross(rpx, rpy, rpz, bfx, bfy, bfz)
-            fgx += bfx
-            fgy += bfy
-            fgz += bfz
-            mgx += bmx
-            mgy += bmy
-            mgz += bmz
-        if want_out:
-            yo = L.Y_LEG0 + L.NY_LEG * n_legs + L.NY_POINT * j
-            y[yo + L.YP_CLEARANCE_M] = -pen
-            y[yo + L.YP_FORCE_N] = f_n
-            y[yo + L.YP_POINT_RWY_M] = x[L.X_X_RWY_M] + m00 * rpx + m10 * rpy + m20 * rpz
-            y[yo + L.YP_POINT_RWY_M + 1] = x[L.X_Y_RWY_M] + m01 * rpx + m11 * rpy + m21 * rpz
-            y[yo + L.YP_POINT_RWY_M + 2] = x[L.X_Z_RWY_M] + m02 * rpx + m12 * rpy + m22 * rpz
+        bfx, bfy, bfz, bmx, bmy, bmz = _structure_point(j, n_legs, x, p, y, want_out, m,
+                                                        cgx, cgy, cgz, pr, qr, rr,
+                                                        vnx, vny, vnz)
+        fgx += bfx
+        fgy += bfy
+        fgz += bfz
+        mgx += bmx
+        mgy += bmy
+        mgz += bmz
 
-    # ---- gravity ------------------------------------------------------------------------
-    g = p[L.P_GRAVITY_MPS2]
-    if p[L.P_GRAVITY_MODEL] > 0.5:
-        re = p[L.P_EARTH_RADIUS_M]
-        g = g * (re / (re + altitude)) ** 2
-    gbx = m02 * g
-    gby = m12 * g
-    gbz = m22 * g
+    gbx, gby, gbz = _gravity_body(p, altitude, m02, m12, m22)
 
-    # ---- aero forces and moments, two passes for the alpha-dot terms --------------------
+    # ---- aero forces and linear accelerations, two passes for the alpha-dot terms -------
     ca, sa = math.cos(alpha), math.sin(alpha)
     mrx = p[L.P_MRP_M] - cgx
     mry = p[L.P_MRP_M + 1] - cgy
     mrz = p[L.P_MRP_M + 2] - cgz
+    c_lift, c_drag, c_side, c_roll, c_pitch, c_yaw = c
+    ad_lift, ad_drag, ad_side, ad_roll, ad_pitch, ad_yaw = ad
     fax = 0.0
     fay = 0.0
     faz = 0.0
@@ -779,51 +965,28 @@ def derivatives(x: Arr, act: Arr, env: Arr, p: Arr, aero: AeroArrays, xdot: Arr,
             c_roll += ad_roll * adh
             c_pitch += ad_pitch * adh
             c_yaw += ad_yaw * adh
-        lift = qbar_uw * area * c_lift
-        drag = qbar_uw * area * c_drag
-        side = qbar * area * c_side
-        fax = -drag * ca + lift * sa
-        fay = side
-        faz = -drag * sa - lift * ca
-        mmx, mmy, mmz = _cross(mrx, mry, mrz, fax, fay, faz)
-        max_ = qbar * area * span * c_roll + mmx
-        may = qbar_uw * area * chord * c_pitch + mmy
-        maz = qbar * area * span * c_yaw + mmz
-        fx = fax + tx + fgx
-        fy = fay + ty + fgy
-        fz = faz + tz + fgz
-        udot = fx / mass + gbx + rr * v - qr * w
-        vdot = fy / mass + gby + pr * w - rr * u
-        wdot = fz / mass + gbz + qr * u - pr * v
+        fax, fay, faz, max_, may, maz = _aero_forces(
+            (c_lift, c_drag, c_side, c_roll, c_pitch, c_yaw), qbar, qbar_uw, area, span,
+            chord, ca, sa, mrx, mry, mrz)
+        udot, vdot, wdot = _linear_acceleration(fax + tx + fgx, fay + ty + fgy,
+                                                faz + tz + fgz, mass, gbx, gby, gbz,
+                                                u, v, w, pr, qr, rr)
         if not has_ad:
             break
 
-    mx = max_ + tmx + mgx
-    my = may + tmy + mgy
-    mz = maz + tmz + mgz
-    # Euler's equations with Ixz (Stevens & Lewis eq. 1.7-18)
-    gam = ixx * izz - ixz * ixz
-    hx = ixx * pr - ixz * rr
-    hy = iyy * qr
-    hz = izz * rr - ixz * pr
-    cx, cy, cz = _cross(pr, qr, rr, hx, hy, hz)
-    rx = mx - cx
-    ry = my - cy
-    rz = mz - cz
-    pdot = (izz * rx + ixz * rz) / gam
-    qdot = ry / iyy
-    rdot = (ixz * rx + ixx * rz) / gam
-
+    # ---- rigid body ---------------------------------------------------------------------
+    pdot, qdot, rdot = _angular_acceleration(max_ + tmx + mgx, may + tmy + mgy,
+                                             maz + tmz + mgz, ixx, iyy, izz, ixz, pr, qr, rr)
+    phidot, thetadot, psidot = _euler_rates(pr, qr, rr, cph, sph, cth, sth)
     xdot[L.X_X_RWY_M] = vnx
     xdot[L.X_Y_RWY_M] = vny
     xdot[L.X_Z_RWY_M] = vnz
     xdot[L.X_U_MPS] = udot
     xdot[L.X_V_MPS] = vdot
     xdot[L.X_W_MPS] = wdot
-    tth = sth / cth
-    xdot[L.X_PHI_RAD] = pr + (qr * sph + rr * cph) * tth
-    xdot[L.X_THETA_RAD] = qr * cph - rr * sph
-    xdot[L.X_PSI_RAD] = (qr * sph + rr * cph) / cth
+    xdot[L.X_PHI_RAD] = phidot
+    xdot[L.X_THETA_RAD] = thetadot
+    xdot[L.X_PSI_RAD] = psidot
     xdot[L.X_P_RADPS] = pdot
     xdot[L.X_Q_RADPS] = qdot
     xdot[L.X_R_RADPS] = rdot
