@@ -580,8 +580,8 @@ def _gear_leg(i: int, x: Arr, act: Arr, p: Arr, xdot: Arr, y: Arr, want_out: boo
     the CG in body axes (returned).
 
     An oleo-pneumatic strut in series with a point-contact tire, massless wheel (Milwitzky
-    & Cook, NACA Report 1154; the massless-wheel first-order strut of
-    ``reference/models.md`` section 1.2): the stroke rate balances the strut and tire
+    & Cook, NACA Report 1154; the wheel massless, so the stroke is a first-order state,
+    docs/model.md section 9.2): the stroke rate balances the strut and tire
     forces (:func:`_strut_rate`). The tire's friction comes from a relaxation-length
     (brush/bristle) model per direction (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed.,
     section 7.2: first-order lateral relaxation) along and across the wheel's heading on the
