@@ -291,8 +291,8 @@ class Simulation:
 
     def set_wind(self, wind: WindSample) -> None:
         """Update the held wind."""
-        self.env[0:3] = wind.wind_rwy_mps
-        self.env[3:6] = wind.gust_rate_radps
+        self.env[L.E_WIND_RWY_MPS:L.E_WIND_RWY_MPS + 3] = wind.wind_rwy_mps
+        self.env[L.E_GUST_RATE_RADPS:L.E_GUST_RATE_RADPS + 3] = wind.gust_rate_radps
 
     def step(self, commands: Commands | None = None, wind: WindSample | None = None
              ) -> StepOutput:

@@ -73,8 +73,8 @@ class CommandLimits:
         max); throttle and brakes are further held to 0..1.
         """
         p = np.asarray(params, dtype=np.float64)
-        lo = [float(p[L.P_ACT0 + L.NP_ACT * k]) for k in range(L.N_ACT)]
-        hi = [float(p[L.P_ACT0 + L.NP_ACT * k + 1]) for k in range(L.N_ACT)]
+        lo = [float(p[L.P_ACT0 + L.NP_ACT * k + L.AP_MIN]) for k in range(L.N_ACT)]
+        hi = [float(p[L.P_ACT0 + L.NP_ACT * k + L.AP_MAX]) for k in range(L.N_ACT)]
         for k in _UNIT_RANGE:
             lo[k] = max(lo[k], 0.0)
             hi[k] = min(hi[k], 1.0)

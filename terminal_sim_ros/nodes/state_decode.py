@@ -2,7 +2,7 @@
 
 The dynamics node publishes the state of every control period as standard messages; the
 wind and autoland nodes turn them back into the arrays the compiled models take, so that
-``wind_step(..., x, -x[2], y[AIRSPEED], dt, ...)`` and ``pilot_step(..., t, dt, x, y, act,
+``wind_step(..., x, -z_rwy, y[AIRSPEED], dt, ...)`` and ``pilot_step(..., t, dt, x, y, act,
 cmd)`` (:func:`terminal_sim_ros.session.loop.run_periods`) see the numbers the offline loop sees.
 The decoders are those of :mod:`terminal_sim_ros.interface.codecs` (re-exported here, as
 are the stamps of :mod:`terminal_sim_ros.interface.stamps`), the ones the bag reader uses.
