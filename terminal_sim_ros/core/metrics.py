@@ -15,7 +15,16 @@ report identical numbers for identical histories. Definitions:
 - stopped: a stop event happened: the instant, located inside the step, where the stop
   condition (:func:`stopped_at`: every tire on the ground, ground speed at or below the stop
   speed) starts to hold; rollout distance from the touchdown point to the stop (or the end);
-- lateral deviation: the largest |y| of the CG from touchdown to the end of the run.
+- lateral deviation: the largest |y| of the CG from touchdown to the end of the run;
+- runway (:func:`runway_metrics`): in the runway frame (origin at the threshold on the
+  centerline, x along the landing direction, y right) the paved surface is
+  ``0 <= x <= length`` and ``|y| <= width / 2``. The edge margin of a main wheel is
+  ``width / 2 - |y|`` of its contact point, taken at the samples where its leg is on the
+  ground (negative once off the pavement); an excursion is the first of: the first contact
+  of any leg before the threshold (``undershoot``), a main wheel on the ground beyond the
+  paved width (``veer_off_left``, ``veer_off_right``) or beyond the far end (``overrun``);
+  the touchdown distance is the x of the first leg's contact point at the touchdown, the
+  stop distance the x of the CG at the stop.
 
 Contact is the model's: a leg is on the ground while its tire is deflected (the ``contact``
 output; touchdown and lift-off events are where the deflection crosses zero). The sampled
@@ -57,12 +66,16 @@ def _interp(t: float, times: np.ndarray, values: np.ndarray) -> float:
 
 def summary_outputs(n_legs: int, n_points: int) -> tuple[int, ...]:
     """The outputs (``Y_*`` indices) :func:`summarize` reads from a history: the runway
-    velocity and airspeed at touchdown, and each structure point's clearance and runway
-    position (where its minimum was). A summary-only run records only these."""
+    velocity and airspeed at touchdown, each structure point's clearance and runway
+    position (where its minimum was), and each leg's contact flag and contact point (x, y)
+    for the runway metrics. A summary-only run records only these."""
     cols = [L.Y_V_RWY_MPS, L.Y_V_RWY_MPS + 1, L.Y_V_RWY_MPS + 2, L.Y_AIRSPEED_MPS]
     for j in range(n_points):
         o = L.Y_LEG0 + L.NY_LEG * n_legs + L.NY_POINT * j
         cols += [o + L.YP_CLEARANCE_M, o + L.YP_POINT_RWY_M, o + L.YP_POINT_RWY_M + 1]
+    for i in range(n_legs):
+        o = L.Y_LEG0 + L.NY_LEG * i
+        cols += [o + L.YL_CONTACT, o + L.YL_POINT_RWY_M, o + L.YL_POINT_RWY_M + 1]
     return tuple(cols)
 
 
@@ -99,8 +112,62 @@ def stopped_at(ground_speed_mps: npt.ArrayLike, legs_in_contact: npt.ArrayLike,
     return np.asarray(np.all(contact, axis=0) & (speed <= stop_speed_mps))
 
 
-def summarize(h: History, dt_s: float) -> dict[str, Any]:
-    """The summary of a run (the JSON of ``terminal-sim sim --json``)."""
+def _crossing(t: np.ndarray, margin: np.ndarray, k: int) -> float:
+    """The time where ``margin`` crosses zero between samples ``k - 1`` and ``k``
+    (linear), or ``t[k]`` when sample ``k - 1`` was already off or there is none."""
+    if k <= 0 or margin[k - 1] < 0.0 or margin[k - 1] == margin[k]:
+        return float(t[k])
+    f = margin[k - 1] / (margin[k - 1] - margin[k])
+    return float(t[k - 1] + f * (t[k] - t[k - 1]))
+
+
+def runway_metrics(h: History, length_m: float, width_m: float) -> dict[str, Any]:
+    """The runway part of the summary (definitions in the module docstring): excursion
+    kind and time, touchdown and stop distances from the threshold, smallest edge margin of
+    the main wheels on the ground."""
+    t = h.time_s
+    half_m = 0.5 * width_m
+    touchdowns = [e for e in h.events if e.kind == 'touchdown']
+    stops = [e for e in h.events if e.kind == 'stop']
+    found: list[tuple[float, str]] = []        # (time, kind) of each excursion kind
+    td_dist = None
+    if touchdowns:
+        first = touchdowns[0]
+        td_dist = _interp(first.time_s, t, h.leg(first.name, L.YL_POINT_RWY_M))
+        if td_dist < 0.0:
+            found.append((first.time_s, 'undershoot'))
+    min_margin = math.inf
+    for name in main_legs(h.leg_names):
+        on = h.leg(name, L.YL_CONTACT) > 0.5
+        if not np.any(on):
+            continue
+        px = h.leg(name, L.YL_POINT_RWY_M)
+        py = h.leg(name, L.YL_POINT_RWY_M + 1)
+        margin = half_m - np.abs(py)
+        min_margin = min(min_margin, float(np.min(margin[on])))
+        off = np.flatnonzero(on & (margin < 0.0))
+        if off.size:
+            k = int(off[0])
+            side = 'veer_off_left' if py[k] < 0.0 else 'veer_off_right'
+            found.append((_crossing(t, margin, k), side))
+        past = np.flatnonzero(on & (px > length_m))
+        if past.size:
+            k = int(past[0])
+            found.append((_crossing(t, length_m - px, k), 'overrun'))
+    excursion = min(found) if found else None
+    return {
+        'excursion': excursion[1] if excursion is not None else None,
+        'excursion_time_s': excursion[0] if excursion is not None else None,
+        'touchdown_distance_m': td_dist,
+        'stop_distance_m': _interp(stops[0].time_s, t, h.x[:, 0]) if stops else None,
+        'min_edge_margin_m': min_margin if math.isfinite(min_margin) else None,
+    }
+
+
+def summarize(h: History, dt_s: float, runway_length_m: float,
+              runway_width_m: float) -> dict[str, Any]:
+    """The summary of a run (the JSON of ``terminal-sim sim --json``) on a runway of
+    that length and width (m)."""
     t = h.time_s
     x = h.x
     touchdowns = [e for e in h.events if e.kind == 'touchdown']
@@ -175,6 +242,7 @@ def summarize(h: History, dt_s: float) -> dict[str, Any]:
         'stop_time_s': stops[0].time_s if stopped else None,
         'rollout_distance_m': rollout,
         'max_lateral_deviation_m': max_dev,
+        'runway': runway_metrics(h, runway_length_m, runway_width_m),
         'sim_time_s': float(t[-1] - t[0]),
         'steps': int(h.steps),
         'dt_s': dt_s,

@@ -348,7 +348,8 @@ class Session:
         h = self.history()
         if wall_s is not None:
             h.wall_s = wall_s
-        d = summarize(h, self.dt_s)
+        rw = self.scenario.runway
+        d = summarize(h, self.dt_s, rw.length_m, rw.width_m)
         if self.modes or self._compiled_pilot:
             d['pilot_modes'] = [ModeChange(t, m).to_dict() for t, m in self.modes]
         d['control_period_s'] = self.period_s

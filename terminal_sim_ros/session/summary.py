@@ -1,7 +1,8 @@
 """The typed summary of a run: what ``terminal-sim sim --json`` prints, as dataclasses.
 
 :func:`terminal_sim_ros.core.metrics.summarize` defines every value (touchdown, gear peaks,
-clearances, strikes, bounces, stop, rollout, lateral deviation); :class:`RunSummary` holds
+clearances, strikes, bounces, stop, rollout, lateral deviation, runway excursion);
+:class:`RunSummary` holds
 them typed, and :meth:`RunSummary.to_dict` gives back the JSON object key for key, in the
 same order, so the command line, the Python API, the sweeps and the dynamics node's final
 status all report one thing.
@@ -99,6 +100,42 @@ class ModeChange:
         return {'time_s': self.time_s, 'mode': self.mode}
 
 
+EXCURSIONS = ('veer_off_left', 'veer_off_right', 'overrun', 'undershoot')
+"""The kinds of runway excursion (:func:`terminal_sim_ros.core.metrics.runway_metrics`)."""
+
+
+@dataclass(frozen=True, slots=True)
+class RunwayMetrics:
+    """Where the airplane was on the runway: distances from the threshold along the
+    landing direction, margins to the nearer paved edge (definitions:
+    :func:`terminal_sim_ros.core.metrics.runway_metrics`)."""
+
+    excursion: str | None            # None or one of EXCURSIONS, the first that happened
+    excursion_time_s: float | None
+    touchdown_distance_m: float | None   # first leg's contact point at the touchdown
+    stop_distance_m: float | None        # CG at the stop; None: not stopped
+    min_edge_margin_m: float | None      # main wheels on the ground; negative: off the side
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object."""
+        return {'excursion': self.excursion, 'excursion_time_s': self.excursion_time_s,
+                'touchdown_distance_m': self.touchdown_distance_m,
+                'stop_distance_m': self.stop_distance_m,
+                'min_edge_margin_m': self.min_edge_margin_m}
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> RunwayMetrics:
+        """The typed form of the ``runway`` object (KeyError, ValueError on a bad one)."""
+        kind = d['excursion']
+        if kind is not None and kind not in EXCURSIONS:
+            raise ValueError(f'runway excursion {kind!r} is none of {", ".join(EXCURSIONS)}')
+        return RunwayMetrics(None if kind is None else str(kind),
+                             _optional(d['excursion_time_s']),
+                             _optional(d['touchdown_distance_m']),
+                             _optional(d['stop_distance_m']),
+                             _optional(d['min_edge_margin_m']))
+
+
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
 
 
@@ -122,6 +159,7 @@ class RunSummary:
     wall_s: float
     pilot_modes: tuple[ModeChange, ...] | None = None   # None: no controller reported modes
     control_period_s: float | None = None
+    runway: RunwayMetrics | None = None    # None: a summary made without the runway's size
     extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
     """Further top-level keys a caller added (the node graph's ``graph`` figures)."""
 
@@ -138,11 +176,11 @@ class RunSummary:
             'stop_time_s': self.stop_time_s,
             'rollout_distance_m': self.rollout_distance_m,
             'max_lateral_deviation_m': self.max_lateral_deviation_m,
-            'sim_time_s': self.sim_time_s,
-            'steps': self.steps,
-            'dt_s': self.dt_s,
-            'wall_s': self.wall_s,
         }
+        if self.runway is not None:
+            out['runway'] = self.runway.to_dict()
+        out.update(sim_time_s=self.sim_time_s, steps=self.steps, dt_s=self.dt_s,
+                   wall_s=self.wall_s)
         if self.pilot_modes is not None:
             out['pilot_modes'] = [m.to_dict() for m in self.pilot_modes]
         if self.control_period_s is not None:
@@ -166,7 +204,8 @@ class RunSummary:
         try:
             td = d['touchdown']
             modes = d.get('pilot_modes')
-            known = _KEYS | {'pilot_modes', 'control_period_s'}
+            rw = d.get('runway')
+            known = _KEYS | {'pilot_modes', 'control_period_s', 'runway'}
             return RunSummary(
                 touchdown=None if td is None else Touchdown(
                     float(td['time_s']), tuple(str(n) for n in td['order']),
@@ -195,6 +234,7 @@ class RunSummary:
                 pilot_modes=None if modes is None else tuple(
                     ModeChange(float(m['time_s']), str(m['mode'])) for m in modes),
                 control_period_s=_optional(d.get('control_period_s')),
+                runway=None if rw is None else RunwayMetrics.from_dict(rw),
                 extra=MappingProxyType({k: v for k, v in d.items() if k not in known}))
         except (KeyError, TypeError, ValueError, AttributeError) as err:
             raise SummaryError(f'not a run summary: {type(err).__name__} {err}') from None
