@@ -22,11 +22,14 @@ from terminal_sim_ros.wind.config import ShearProfile, SteadyWind, WindConfig
 
 INPUT_COLUMNS = ('case_id', 'approach_speed_mps', 'crosswind_mps')
 FLOAT_METRICS = ('min_wingtip_clearance_m', 'max_lateral_gear_load_n', 'touchdown_sink_mps',
-                 'max_lateral_deviation_m', 'rollout_distance_m')
+                 'max_lateral_deviation_m', 'rollout_distance_m', 'min_edge_margin_m',
+                 'touchdown_distance_m', 'stop_distance_m')
 COLUMNS = (*INPUT_COLUMNS, 'status', 'error', 'min_wingtip_clearance_m',
            'max_lateral_gear_load_n', 'touchdown_sink_mps', 'stopped', 'strikes',
-           'max_lateral_deviation_m', 'rollout_distance_m')
-"""Columns of the results table, in order. ``strikes`` names the struck points (``;``)."""
+           'max_lateral_deviation_m', 'rollout_distance_m', 'runway_excursion',
+           'min_edge_margin_m', 'touchdown_distance_m', 'stop_distance_m')
+"""Columns of the results table, in order. ``strikes`` names the struck points (``;``);
+``runway_excursion`` is the summary's ``runway.excursion`` (``''``: none)."""
 TIPS = ('left_wingtip', 'right_wingtip')
 
 Case = dict[str, Any]
@@ -77,6 +80,7 @@ def case_scenario(base: Scenario, case: Case) -> Scenario:
 def summary_row(case: Case, summary: RunSummary, *, inputs: Row | None = None) -> Row:
     """The result row of a finished run (``inputs``: its input columns, default the grid's)."""
     td = summary.touchdown
+    rw = summary.runway
     row = dict(inputs) if inputs is not None else _inputs(case)
     row.update(
         status='ok', error='',
@@ -87,6 +91,10 @@ def summary_row(case: Case, summary: RunSummary, *, inputs: Row | None = None) -
         strikes=';'.join(s.point for s in summary.strikes),
         max_lateral_deviation_m=_number(summary.max_lateral_deviation_m),
         rollout_distance_m=_number(summary.rollout_distance_m),
+        runway_excursion=(rw.excursion or '') if rw is not None else '',
+        min_edge_margin_m=_number(rw.min_edge_margin_m if rw is not None else None),
+        touchdown_distance_m=_number(rw.touchdown_distance_m if rw is not None else None),
+        stop_distance_m=_number(rw.stop_distance_m if rw is not None else None),
     )
     return row
 
@@ -100,7 +108,7 @@ def failed_row(case: Case, error: str, *, inputs: Row | None = None) -> Row:
     """The result row of a case that did not run to its end (``inputs`` as in summary_row)."""
     row = dict(inputs) if inputs is not None else _inputs(case)
     row.update({k: math.nan for k in FLOAT_METRICS})
-    row.update(status='failed', error=error, stopped=False, strikes='')
+    row.update(status='failed', error=error, stopped=False, strikes='', runway_excursion='')
     if inputs is not None:
         return row
     return {k: row[k] for k in COLUMNS}

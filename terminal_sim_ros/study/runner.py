@@ -48,7 +48,7 @@ if TYPE_CHECKING:
 PARQUET_NAME = 'results.parquet'
 CSV_NAME = 'results.csv'
 SUMMARY_NAME = 'summary.json'
-TEXT_COLUMNS = ('case_id', 'status', 'error', 'strikes')
+TEXT_COLUMNS = ('case_id', 'status', 'error', 'strikes', 'runway_excursion')
 INT_COLUMNS = ('index', 'turbulence_seed')
 LOOPBACK = '127.0.0.1'
 QUIET_CLUSTER = {
