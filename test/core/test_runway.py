@@ -19,6 +19,7 @@ from terminal_sim_ros.runner import run_scenario, run_summary
 from terminal_sim_ros.scenario import FlightStart, Scenario, load_scenario
 from terminal_sim_ros.session.session import RunResult
 from terminal_sim_ros.session.summary import RunSummary, RunwayMetrics
+from terminal_sim_ros.study.grid import summary_row
 
 
 @pytest.fixture(scope='module')
@@ -82,6 +83,14 @@ def test_a_wheel_beyond_the_paved_width_is_a_veer_off(landing: RunResult) -> Non
     h = landing.history
     y_at = np.interp(rw.excursion_time_s, h.time_s, h.leg(name, L.YL_POINT_RWY_M + 1))
     assert abs(y_at) == pytest.approx(0.5 * width_m, abs=0.05)
+    # the sweep's row carries it
+    row = summary_row({'case_id': 'c', 'approach_speed_mps': 33.0, 'crosswind_mps': 8.0},
+                      narrow)
+    assert row['runway_excursion'] == rw.excursion
+    assert row['min_edge_margin_m'] == rw.min_edge_margin_m
+    assert row['touchdown_distance_m'] == rw.touchdown_distance_m
+    assert row['stop_distance_m'] == rw.stop_distance_m
+    assert summary_row(row, landing.summary)['runway_excursion'] == ''
 
 
 def test_a_wheel_past_the_far_end_is_an_overrun(landing: RunResult) -> None:
