@@ -100,6 +100,16 @@ def _format_summary(name: str, s: dict[str, Any]) -> str:
     if s['rollout_distance_m'] is not None:
         lines.append(f'rollout {s["rollout_distance_m"]:.1f} m, max lateral deviation '
                      f'{s["max_lateral_deviation_m"]:.2f} m')
+    rw = s.get('runway')
+    if rw is not None:
+        where = (f'{rw["excursion"]} at {rw["excursion_time_s"]:.2f} s'
+                 if rw['excursion'] is not None else 'no excursion')
+        for key, label in (('touchdown_distance_m', 'touchdown'), ('stop_distance_m', 'stop')):
+            if rw[key] is not None:
+                where += f', {label} {rw[key]:.1f} m from the threshold'
+        if rw['min_edge_margin_m'] is not None:
+            where += f', min edge margin {rw["min_edge_margin_m"]:.2f} m'
+        lines.append(f'runway: {where}')
     return '\n'.join(lines)
 
 
