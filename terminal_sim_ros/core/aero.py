@@ -27,7 +27,7 @@ import numpy.typing as npt
 import yaml
 
 from terminal_sim_ros.core import layout as L
-from terminal_sim_ros.core.config import Section, load_versioned, read_data_bytes
+from terminal_sim_ros.core.config import Section, read_data_bytes
 from terminal_sim_ros.core.errors import ConfigError
 from terminal_sim_ros.core.tables import (
     AXMETA_WIDTH,
@@ -38,6 +38,7 @@ from terminal_sim_ros.core.tables import (
     pack_tables,
     shared_axes,
 )
+from terminal_sim_ros.core.yaml_cache import load_versioned_cached
 
 SCHEMA_VERSION = 1
 # dynamic pressure of lift, drag and pitching moment: the total one (DAVE-ML, Stevens &
@@ -321,7 +322,7 @@ def missing_airplane_terms(terms: tuple[AeroTerm, ...]) -> list[str]:
 
 
 def _read_aero_database(path: str | Path) -> AeroDatabase:
-    sec = load_versioned(path, SCHEMA_VERSION)
+    sec = load_versioned_cached(path, SCHEMA_VERSION)     # parsed once per content
     name = sec.get_str('name')
     description = sec.get_str('description', '')
     provenance_raw = sec.get_section('provenance', {})

@@ -32,7 +32,6 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 from numba import njit
-from scipy.optimize import least_squares
 
 from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.core.aero import AeroArrays
@@ -207,6 +206,7 @@ def _condition(airspeed_mps: float, height_m: float) -> str:
 def _solve(what: str, fun: Any, z0: Arr, lo: Arr, hi: Arr, **kw: Any) -> Any:
     """scipy's bounded least squares from ``z0`` (moved inside the bounds), a TrimError
     naming ``what`` where it cannot start (residuals not finite at the start)."""
+    from scipy.optimize import least_squares  # imported on use: the Newton rarely stalls
     try:
         return least_squares(fun, np.clip(z0, lo, hi), bounds=(lo, hi), **kw)
     except ValueError as err:
