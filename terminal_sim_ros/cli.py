@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import gc
 import math
 import sys
 from collections.abc import Callable, Sequence
@@ -348,12 +349,32 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_START_UP_BOUND = frozenset({'sim', 'trim', 'modes', 'analyze'})
+"""Commands whose time is mostly start-up (imports, loading the compiled code, the trim)."""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``terminal-sim``: one line and exit code 2 for a bad argument or file,
-    one line and 130 (128 + SIGINT, the shell's code) for Ctrl-C."""
+    one line and 130 (128 + SIGINT, the shell's code) for Ctrl-C.
+
+    Run as the program (``argv`` None), the cyclic garbage collector is off for the commands
+    of :data:`_START_UP_BOUND`, and the objects alive at the end are frozen out of the
+    interpreter's collections at exit: start-up makes some 120,000 long-lived objects (numpy,
+    numba's typing registries, the loaded compiled code) that each collection would traverse
+    again, while a run itself allocates arrays and no reference cycles. The other commands
+    (sweeps, reports, the node graph) collect as usual. Numba's BLAS check is served
+    without importing scipy.linalg (:func:`~terminal_sim_ros.blas.preload_blas_capsules`).
+    """
     args = argparse.Namespace()
+    as_program = argv is None
+    if as_program:
+        gc.disable()
+        from terminal_sim_ros.blas import preload_blas_capsules
+        preload_blas_capsules()
     try:
         args = build_parser().parse_args(argv)
+        if as_program and args.command not in _START_UP_BOUND:
+            gc.enable()
         return int(args.func(args))
     except KeyboardInterrupt:
         kept = getattr(args, 'kept_on_interrupt', '')
@@ -368,6 +389,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         what = f'{err.filename}: {err.strerror}' if err.filename else (err.strerror or str(err))
         sys.stderr.write(f'terminal-sim: error: {what}\n')
         return EXIT_USAGE
+    finally:
+        if as_program:
+            gc.freeze()
 
 
 if __name__ == '__main__':
