@@ -362,15 +362,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     interpreter's collections at exit: start-up makes some 120,000 long-lived objects (numpy,
     numba's typing registries, the loaded compiled code) that each collection would traverse
     again, while a run itself allocates arrays and no reference cycles. The other commands
-    (sweeps, reports, the node graph) collect as usual. Numba's BLAS check is served
-    without importing scipy.linalg (:func:`~terminal_sim_ros.blas.preload_blas_capsules`).
+    (sweeps, reports, the node graph) collect as usual.
     """
     args = argparse.Namespace()
     as_program = argv is None
     if as_program:
         gc.disable()
-        from terminal_sim_ros.blas import preload_blas_capsules
-        preload_blas_capsules()
     try:
         args = build_parser().parse_args(argv)
         if as_program and args.command not in _START_UP_BOUND:

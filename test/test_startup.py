@@ -42,6 +42,16 @@ def test_sim_as_a_program_imports_no_scipy_solver_or_linalg(tmp_path: Path) -> N
     assert 'scipy.linalg' not in scipy_modules
 
 
+def test_a_trimmed_start_through_the_library_imports_no_scipy_linalg(tmp_path: Path) -> None:
+    out = _python("""
+        import json, sys
+        from terminal_sim_ros.scenario import initial_condition, load_scenario
+        initial_condition(load_scenario('crosswind_8mps'))
+        print(json.dumps(['scipy.linalg' in sys.modules, 'scipy.optimize' in sys.modules]))
+    """, tmp_path)
+    assert json.loads(out) == [False, False]
+
+
 def test_the_preloaded_blas_serves_numba_and_scipy_linalg(tmp_path: Path) -> None:
     out = _python("""
         import json, sys

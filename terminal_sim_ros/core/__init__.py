@@ -18,11 +18,19 @@ divide by multiplying with a reciprocal, and ignore the sign of zero (LLVM's ``c
 landing to a stop costs about 9 % less (``bench/bench_step.py``, ``bench/bench_sweep.py``).
 NaN and infinity keep their meaning (no ``nnan``, ``ninf``: the NaN guards of the step and
 the actuators compare a value with itself), and sums keep their order (no ``reassoc``).
+
+Importing the package loads scipy's BLAS module for numba's BLAS check on its own
+(:func:`~terminal_sim_ros.blas.preload_blas_capsules`), before any compiled code is loaded,
+so that a process that only runs the model never imports the rest of scipy.linalg.
 """
 
 from __future__ import annotations
 
 from typing import Any
+
+from terminal_sim_ros.blas import preload_blas_capsules
+
+preload_blas_capsules()
 
 HOT_PATH: dict[str, Any] = {'cache': True, 'error_model': 'numpy', '_nrt': False,
                             'fastmath': {'contract', 'arcp', 'nsz'}}
