@@ -49,6 +49,7 @@ from terminal_sim_ros.nodes.common import EXIT_CONFIG, prepare_environment
 
 NODE_MODULE = 'terminal_sim_ros.nodes.{}'
 STOP_GRACE_S = 10.0
+RECORDER_TAIL_S = 0.5
 
 
 @dataclass(frozen=True, slots=True)
@@ -227,19 +228,34 @@ def start_node(name: str, params: dict[str, Any], log_dir: Path, echo: bool,
 
 def stop_node(run: NodeRun, sig: int = signal.SIGINT, grace_s: float = STOP_GRACE_S) -> int:
     """Signal a node and wait; SIGKILL after ``grace_s``. Returns its exit code."""
-    if run.proc.poll() is None:
-        run.requested = True
+    return stop_nodes([run], sig, grace_s)[run.name]
+
+
+def stop_nodes(runs: Sequence[NodeRun], sig: int = signal.SIGINT,
+               grace_s: float = STOP_GRACE_S) -> dict[str, int]:
+    """Signal all the nodes at once, then wait for each; SIGKILL whichever is still running
+    ``grace_s`` after the signal. Returns the exit codes by node name.
+
+    The nodes wind down (drain, close, interpreter exit) at the same time, not one after
+    the other."""
+    for run in runs:
+        if run.proc.poll() is None:
+            run.requested = True
+            try:
+                run.proc.send_signal(sig)
+            except ProcessLookupError:
+                pass
+    deadline = time.monotonic() + grace_s
+    codes: dict[str, int] = {}
+    for run in runs:
         try:
-            run.proc.send_signal(sig)
-            run.proc.wait(timeout=grace_s)
+            run.proc.wait(timeout=max(deadline - time.monotonic(), 0.0))
         except subprocess.TimeoutExpired:
             run.proc.kill()
-        except ProcessLookupError:
-            pass
-    code = run.proc.wait()
-    for t in run.threads:
-        t.join(timeout=2.0)
-    return code
+        codes[run.name] = run.proc.wait()
+        for t in run.threads:
+            t.join(timeout=2.0)
+    return codes
 
 
 def launch(opts: LaunchOptions) -> dict[str, Any]:
@@ -273,14 +289,19 @@ def launch(opts: LaunchOptions) -> dict[str, Any]:
                 break                       # a node died: stop the graph, report below
             time.sleep(0.05)
     finally:
-        # dynamics first (it owns time), then the consumers, the recorder last
-        order = [runs[-1]] + [r for r in runs[:-1] if r.name != 'recorder_node'] + [
-            r for r in runs if r.name == 'recorder_node'] if runs else []
+        # dynamics first (it owns time), then the consumers together, the recorder last, at
+        # least RECORDER_TAIL_S after the consumers were told to stop, so that the tail of the
+        # run reaches it
         codes: dict[str, int] = {}
-        for r in order:
-            if r.name == 'recorder_node':
-                time.sleep(0.5)             # let the tail of the run reach the recorder
-            codes[r.name] = stop_node(r)
+        if runs:
+            codes.update(stop_nodes(runs[-1:]))
+            told = time.monotonic()
+            codes.update(stop_nodes([r for r in runs[:-1] if r.name != 'recorder_node']))
+            recorder = [r for r in runs if r.name == 'recorder_node']
+            if recorder:
+                time.sleep(max(RECORDER_TAIL_S - (time.monotonic() - told), 0.0))
+                codes.update(stop_nodes(recorder))
+        for r in runs:
             if not r.wall_s:
                 r.wall_s = time.monotonic() - t0
         for s, h in old.items():

@@ -491,6 +491,11 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
     interpreter's final collection they would destroy the DDS participant after the context
     is gone, and Fast DDS 3.2 can then spin for ever in ``DomainParticipant::set_listener``
     (seen about once in a few hundred starts with several participants starting at once).
+
+    The node is built with the cyclic garbage collector off and what is alive then (the
+    imports, numba's registries and loaded compiled code, the node) is frozen out of the
+    collections of the spin, which would otherwise traverse those long-lived objects again
+    and again in the middle of the run; they are unfrozen for the collection at teardown.
     """
     prepare_environment()
     import rclpy
@@ -510,6 +515,7 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
     try:
         # return only after the except blocks: while one runs, its traceback holds the node
         build_failed = 0
+        gc.disable()        # start-up makes the long-lived objects: see the docstring
         try:
             node = factory()
         except NodeConfigError as err:
@@ -522,6 +528,8 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
             return build_failed
         if getattr(node, 'clock_guard', None) is None:
             node.clock_guard = ClockGuard(node)   # before the first spin: no sample unchecked
+        gc.freeze()
+        gc.enable()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         while rclpy.ok() and not stop['signal'] and getattr(node, 'exit_code', None) is None:
@@ -549,6 +557,8 @@ def run_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> i
             if close is not None:
                 close()
             node.destroy_node()
+        gc.unfreeze()
+        gc.enable()
         gc.collect()
         if rclpy.ok():
             rclpy.shutdown()
