@@ -71,6 +71,7 @@ class LaunchOptions:
     log_dir: Path | None = None
     namespace: str = ''                # '' or '/': the root; else every node in /NAME
     publish_clock: bool = True         # the dynamics node publishes /clock (one per graph)
+    single_process: bool = False       # every node in this process, on one executor
 
 
 @dataclass
@@ -263,6 +264,8 @@ def launch(opts: LaunchOptions) -> dict[str, Any]:
 
     Returns a report: exit codes per node, the dynamics node's summary, log directory, bag.
     """
+    if opts.single_process:
+        return launch_single_process(opts)
     env = prepare_environment(dict(os.environ))
     env['PYTHONUNBUFFERED'] = '1'
     log_dir = opts.log_dir or Path(tempfile.mkdtemp(prefix='terminal-sim-launch-'))
@@ -379,6 +382,144 @@ def last_error_line(log_path: Path) -> str:
     if any(ln.startswith('Traceback') for ln in lines):
         return next((ln.strip() for ln in reversed(lines) if ln.strip()), '')
     return ''
+
+
+def single_process_params(opts: LaunchOptions, summary_file: Path, path: Path
+                          ) -> list[tuple[str, dict[str, Any]]]:
+    """Write one ROS parameter file for the whole graph at ``path``: each node's section of
+    its package file (``config/ros/<node>.yaml``) with the launch overrides, under the
+    node's name (in one process the ``-p`` overrides of the command line would reach every
+    node). Returns the nodes in start order with their parameters."""
+    import yaml
+    nodes = []
+    doc: dict[str, Any] = {}
+    for name, overrides in graph_params(opts, summary_file):
+        base: dict[str, Any] = {}
+        pf = params_file(name)
+        if pf is not None:
+            data = yaml.safe_load(pf.read_text(encoding='utf-8')) or {}
+            section = data.get(name) or data.get('/**') or {}
+            base = dict(section.get('ros__parameters') or {})
+        params = {**base, **overrides}
+        doc[name] = {'ros__parameters': params}
+        nodes.append((name, params))
+    path.write_text(yaml.safe_dump(doc, sort_keys=False), encoding='utf-8')
+    return nodes
+
+
+def _node_classes() -> dict[str, Any]:
+    from terminal_sim_ros.nodes.autoland_node import AutolandNode
+    from terminal_sim_ros.nodes.controller_node import ControllerNode
+    from terminal_sim_ros.nodes.dynamics_node import DynamicsNode
+    from terminal_sim_ros.nodes.recorder_node import RecorderNode
+    from terminal_sim_ros.nodes.wind_node import WindNode
+    return {'recorder_node': RecorderNode, 'wind_node': WindNode,
+            'autoland_node': AutolandNode, 'controller_node': ControllerNode,
+            'dynamics_node': DynamicsNode}
+
+
+def launch_single_process(opts: LaunchOptions) -> dict[str, Any]:
+    """:func:`launch` with every node in this process, on one SingleThreadedExecutor.
+
+    One interpreter imports the package and loads the compiled code once; the nodes share
+    one DDS participant, so they discover each other at once. The nodes are built in the
+    start order of the separate processes, spin until the dynamics node ends the run (or a
+    node fails, or a signal arrives), then wind down as :func:`run_node` does for one: the
+    executor keeps spinning for RECORDER_TAIL_S (the tail of the run reaches the recorder),
+    the recorder takes what is already queued (its ``drain_on_exit_s``), every ``close()``
+    runs, the nodes are destroyed (the dynamics node first, the recorder last) and their
+    middleware objects collected before ``rclpy.shutdown()``. The nodes log to this
+    process's output, warnings and errors only unless ``verbose``. Exit codes: the node's
+    own (0 when it did not ask for one), 2 for a node that refused its configuration, 1 for
+    one that failed to build.
+    """
+    import gc
+    import traceback
+
+    prepare_environment()
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    from terminal_sim_ros.nodes.common import NodeConfigError, _drain
+    log_dir = opts.log_dir or Path(tempfile.mkdtemp(prefix='terminal-sim-launch-'))
+    log_dir.mkdir(parents=True, exist_ok=True)
+    summary_file = log_dir / 'summary.json'
+    params_path = log_dir / 'params.yaml'
+    graph = single_process_params(opts, summary_file, params_path)
+    classes = _node_classes()
+    interrupted = {'signal': 0}
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        interrupted['signal'] = signum
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    t0 = time.monotonic()
+    args = ['terminal-sim', '--ros-args', '--params-file', str(params_path)]
+    if not opts.verbose:
+        args += ['--log-level', 'warn']
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    nodes: list[tuple[str, Any]] = []
+    codes: dict[str, int] = {}
+    executor = None
+    try:
+        gc.disable()                        # as run_node: freeze the start-up heap
+        for name, _params in graph:
+            try:
+                nodes.append((name, classes[name]()))
+            except NodeConfigError as err:
+                print(f'{name}: error: {err}', file=sys.stderr)
+                codes[name] = EXIT_CONFIG
+                break
+            except Exception:  # noqa: BLE001 - a bug: show the traceback, still free the nodes
+                traceback.print_exc()
+                codes[name] = 1
+                break
+        gc.freeze()
+        gc.enable()
+        if not codes:
+            executor = SingleThreadedExecutor()
+            for _name, node in nodes:
+                executor.add_node(node)
+            dyn = nodes[-1][1]
+            while (rclpy.ok() and not interrupted['signal'] and dyn.exit_code is None
+                   and all(n.exit_code is None for _name, n in nodes)):
+                executor.spin_once(timeout_sec=0.05)
+    finally:
+        for s in old:
+            signal.signal(s, signal.SIG_IGN)
+        if executor is not None and opts.record is not None:
+            end = time.monotonic() + RECORDER_TAIL_S
+            while time.monotonic() < end and rclpy.ok():
+                executor.spin_once(timeout_sec=0.05)
+        for name, node in nodes[::-1]:      # dynamics first, the recorder last
+            if executor is not None:
+                _drain(node, executor)
+                executor.remove_node(node)
+            node.close()
+            node.destroy_node()
+            codes.setdefault(name, int(node.exit_code or 0))
+            reason = getattr(node, 'exit_reason', '')
+            if reason:
+                print(f'{name}: {reason}', file=sys.stderr if node.exit_code else sys.stdout)
+        nodes.clear()
+        executor = None
+        gc.unfreeze()
+        gc.collect()
+        if rclpy.ok():
+            rclpy.shutdown()
+        for s, h in old.items():
+            signal.signal(s, h)
+    summary = None
+    if summary_file.is_file():
+        try:
+            summary = json.loads(summary_file.read_text())
+        except (OSError, ValueError):
+            summary = None
+    ordered = {name: codes[name] for name, _p in reversed(graph) if name in codes}
+    return {'exit_codes': ordered, 'summary': summary, 'log_dir': str(log_dir),
+            'bag': str(opts.record) if opts.record else None,
+            'interrupted': bool(interrupted['signal']), 'wall_s': time.monotonic() - t0}
 
 
 def failed_nodes(report: dict[str, Any]) -> list[str]:
@@ -557,6 +698,9 @@ def add_launch_subcommand(sub: Any, positive: Any) -> None:
                    'graph whose /clock another launch publishes)')
     p.add_argument('--log-dir', default=None, metavar='DIR', help='node logs (default: a '
                    'new temporary directory)')
+    p.add_argument('--single-process', action='store_true',
+                   help='run every node in this process on one executor (one start-up; '
+                   'the node graph and its topics are the same)')
     p.add_argument('--verbose', action='store_true', help="echo the nodes' output")
     p.add_argument('--json', action='store_true', help='print the result as JSON')
     p.set_defaults(func=_cmd_launch)
@@ -574,6 +718,7 @@ def _cmd_launch(args: Any) -> int:
         verbose=args.verbose, log_dir=Path(args.log_dir) if args.log_dir else None,
         namespace=args.namespace, publish_clock=not args.no_clock,
         controller=_absolute_controller(args.controller))
+        controller=_absolute_controller(args.controller), single_process=args.single_process)
     return run_cli(opts, as_json=args.json)
 
 

@@ -1,7 +1,8 @@
 """The whole graph over DDS: lockstep crosswind landing recorded, compared with offline, replayed.
 
 One lockstep run of ``crosswind_8mps`` through ``terminal-sim launch`` (recorder, wind,
-autoland and dynamics as separate processes) is shared by the tests of this module:
+autoland and dynamics as separate processes; and again all in one process,
+``--single-process``) is shared by the tests of this module:
 
 - it reproduces the offline run of the same scenario (touchdown time and order, peak gear
   loads within 1 %, the minimum clearances);
@@ -33,16 +34,19 @@ def offline() -> Any:
     return run_scenario(load_scenario(SCENARIO))
 
 
-@pytest.fixture(scope='module')
-def live(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+@pytest.fixture(scope='module', params=[False, True], ids=['processes', 'single_process'])
+def live(tmp_path_factory: pytest.TempPathFactory, request: pytest.FixtureRequest
+         ) -> dict[str, Any]:
     d = tmp_path_factory.mktemp('graph')
     report = launch(LaunchOptions(scenario=SCENARIO, record=d / 'bag', lockstep=True,
-                                  log_dir=d / 'logs', discovery_timeout_s=300.0))
+                                  log_dir=d / 'logs', discovery_timeout_s=300.0,
+                                  single_process=request.param))
     logs = '\n'.join(f'--- {p.name}\n' + p.read_text(errors='replace')[-3000:]
                      for p in sorted((d / 'logs').glob('*.log')))
     assert report['exit_codes'].get('dynamics_node') == 0, logs
     assert report['summary'] is not None, logs
     report['bag_path'] = d / 'bag'
+    report['single_process'] = request.param
     report['logs'] = logs
     return report
 
@@ -162,5 +166,11 @@ def test_replay_republishes_every_message_in_order(live: dict[str, Any],
     a.pop('/diagnostics', None)
     b.pop('/diagnostics', None)
     assert set(a) <= set(b)
+    if live['single_process']:
+        # delivered inside one process, a message reaches the recorder without the trailing
+        # alignment padding that the same message gets between processes (a string's CDR
+        # ends unpadded); the content before the padding is the same byte for byte
+        a = {t: [m.rstrip(b'\0') for m in ms] for t, ms in a.items()}
+        b = {t: [m.rstrip(b'\0') for m in ms] for t, ms in b.items()}
     for topic, msgs in a.items():
         assert b[topic] == msgs, topic
