@@ -72,3 +72,29 @@ def test_nodes_stop_when_the_launcher_is_killed(tmp_path: Path) -> None:
         launcher.wait()
     assert wait_until(lambda: _processes_mentioning(str(tmp_path)) == [], HANG_S), \
         _processes_mentioning(str(tmp_path))
+
+
+def test_sigint_stops_the_single_process_graph_and_closes_the_bag(tmp_path: Path) -> None:
+    """``--single-process``: the nodes run in the launcher (no other process); a SIGINT
+    ends the run, the recorder closes a bag that reads, exit code 130."""
+    bag = tmp_path / 'flight'
+    logs = tmp_path / 'logs'
+    launcher = subprocess.Popen(
+        [sys.executable, '-m', 'terminal_sim_ros.cli', 'launch', 'crosswind_8mps',
+         '--single-process', '--record', str(bag), '--log-dir', str(logs)],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    try:
+        mcap = bag / 'flight_0.mcap'
+        assert wait_until(lambda: mcap.exists() and mcap.stat().st_size > 20_000, 90.0)
+        assert _processes_mentioning(str(tmp_path)) == [launcher.pid]
+        launcher.send_signal(signal.SIGINT)
+        out, _ = launcher.communicate(timeout=60)
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+            launcher.wait()
+    assert launcher.returncode == 130, out.decode(errors='replace')
+    from terminal_sim_ros.bag.reader import read_bag, topic_counts
+    counts = topic_counts(read_bag(bag))
+    assert counts['/aircraft/odom'] > 10 and counts['/clock'] == counts['/aircraft/odom']
+    assert (logs / 'params.yaml').is_file()
