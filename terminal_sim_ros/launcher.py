@@ -407,119 +407,34 @@ def single_process_params(opts: LaunchOptions, summary_file: Path, path: Path
     return nodes
 
 
-def _node_classes() -> dict[str, Any]:
-    from terminal_sim_ros.nodes.autoland_node import AutolandNode
-    from terminal_sim_ros.nodes.controller_node import ControllerNode
-    from terminal_sim_ros.nodes.dynamics_node import DynamicsNode
-    from terminal_sim_ros.nodes.recorder_node import RecorderNode
-    from terminal_sim_ros.nodes.wind_node import WindNode
-    return {'recorder_node': RecorderNode, 'wind_node': WindNode,
-            'autoland_node': AutolandNode, 'controller_node': ControllerNode,
-            'dynamics_node': DynamicsNode}
-
-
 def launch_single_process(opts: LaunchOptions) -> dict[str, Any]:
-    """:func:`launch` with every node in this process, on one SingleThreadedExecutor.
+    """:func:`launch` with every node in this process, on one SingleThreadedExecutor
+    (:func:`terminal_sim_ros.nodes.graph.run_graph`).
 
     One interpreter imports the package and loads the compiled code once; the nodes share
-    one DDS participant, so they discover each other at once. The nodes are built in the
-    start order of the separate processes, spin until the dynamics node ends the run (or a
-    node fails, or a signal arrives), then wind down as :func:`run_node` does for one: the
-    executor keeps spinning for RECORDER_TAIL_S (the tail of the run reaches the recorder),
-    the recorder takes what is already queued (its ``drain_on_exit_s``), every ``close()``
-    runs, the nodes are destroyed (the dynamics node first, the recorder last) and their
-    middleware objects collected before ``rclpy.shutdown()``. The nodes log to this
-    process's output, warnings and errors only unless ``verbose``. Exit codes: the node's
-    own (0 when it did not ask for one), 2 for a node that refused its configuration, 1 for
-    one that failed to build.
+    one DDS participant, so they discover each other at once. Their parameters go to
+    ``log_dir/params.yaml``; they log to this process's output, warnings and errors only
+    unless ``verbose``.
     """
-    import gc
-    import traceback
-
-    prepare_environment()
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.signals import SignalHandlerOptions
-
-    from terminal_sim_ros.nodes.common import NodeConfigError, _drain
+    from terminal_sim_ros.nodes.graph import run_graph
     log_dir = opts.log_dir or Path(tempfile.mkdtemp(prefix='terminal-sim-launch-'))
     log_dir.mkdir(parents=True, exist_ok=True)
     summary_file = log_dir / 'summary.json'
     params_path = log_dir / 'params.yaml'
     graph = single_process_params(opts, summary_file, params_path)
-    classes = _node_classes()
-    interrupted = {'signal': 0}
-
-    def on_signal(signum: int, _frame: Any) -> None:
-        interrupted['signal'] = signum
-
-    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     t0 = time.monotonic()
-    args = ['terminal-sim', '--ros-args', '--params-file', str(params_path)]
-    if not opts.verbose:
-        args += ['--log-level', 'warn']
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    nodes: list[tuple[str, Any]] = []
-    codes: dict[str, int] = {}
-    executor = None
-    try:
-        gc.disable()                        # as run_node: freeze the start-up heap
-        for name, _params in graph:
-            try:
-                nodes.append((name, classes[name]()))
-            except NodeConfigError as err:
-                print(f'{name}: error: {err}', file=sys.stderr)
-                codes[name] = EXIT_CONFIG
-                break
-            except Exception:  # noqa: BLE001 - a bug: show the traceback, still free the nodes
-                traceback.print_exc()
-                codes[name] = 1
-                break
-        gc.freeze()
-        gc.enable()
-        if not codes:
-            executor = SingleThreadedExecutor()
-            for _name, node in nodes:
-                executor.add_node(node)
-            dyn = nodes[-1][1]
-            while (rclpy.ok() and not interrupted['signal'] and dyn.exit_code is None
-                   and all(n.exit_code is None for _name, n in nodes)):
-                executor.spin_once(timeout_sec=0.05)
-    finally:
-        for s in old:
-            signal.signal(s, signal.SIG_IGN)
-        if executor is not None and opts.record is not None:
-            end = time.monotonic() + RECORDER_TAIL_S
-            while time.monotonic() < end and rclpy.ok():
-                executor.spin_once(timeout_sec=0.05)
-        for name, node in nodes[::-1]:      # dynamics first, the recorder last
-            if executor is not None:
-                _drain(node, executor)
-                executor.remove_node(node)
-            node.close()
-            node.destroy_node()
-            codes.setdefault(name, int(node.exit_code or 0))
-            reason = getattr(node, 'exit_reason', '')
-            if reason:
-                print(f'{name}: {reason}', file=sys.stderr if node.exit_code else sys.stdout)
-        nodes.clear()
-        executor = None
-        gc.unfreeze()
-        gc.collect()
-        if rclpy.ok():
-            rclpy.shutdown()
-        for s, h in old.items():
-            signal.signal(s, h)
+    codes, interrupted = run_graph([name for name, _p in graph], params_path,
+                                   verbose=opts.verbose,
+                                   tail_s=RECORDER_TAIL_S if opts.record is not None else 0.0)
     summary = None
     if summary_file.is_file():
         try:
             summary = json.loads(summary_file.read_text())
         except (OSError, ValueError):
             summary = None
-    ordered = {name: codes[name] for name, _p in reversed(graph) if name in codes}
-    return {'exit_codes': ordered, 'summary': summary, 'log_dir': str(log_dir),
+    return {'exit_codes': codes, 'summary': summary, 'log_dir': str(log_dir),
             'bag': str(opts.record) if opts.record else None,
-            'interrupted': bool(interrupted['signal']), 'wall_s': time.monotonic() - t0}
+            'interrupted': interrupted, 'wall_s': time.monotonic() - t0}
 
 
 def failed_nodes(report: dict[str, Any]) -> list[str]:
