@@ -424,7 +424,7 @@ def launch_single_process(opts: LaunchOptions) -> dict[str, Any]:
     graph = single_process_params(opts, summary_file, params_path)
     t0 = time.monotonic()
     codes, interrupted = run_graph([name for name, _p in graph], params_path,
-                                   verbose=opts.verbose,
+                                   verbose=opts.verbose, namespace=opts.namespace,
                                    tail_s=RECORDER_TAIL_S if opts.record is not None else 0.0)
     summary = None
     if summary_file.is_file():
@@ -432,8 +432,14 @@ def launch_single_process(opts: LaunchOptions) -> dict[str, Any]:
             summary = json.loads(summary_file.read_text())
         except (OSError, ValueError):
             summary = None
+    # in one process every node ends when the graph does: a failure is a node's own exit
+    # code, or a dynamics node that did not finish the run without a signal to stop it
+    failures = [(name, describe_exit(code)) for name, code in codes.items() if code != 0]
+    if summary is None and not interrupted and not failures:
+        failures.append(('dynamics_node', 'the run did not finish (no summary)'))
     return {'exit_codes': codes, 'summary': summary, 'log_dir': str(log_dir),
             'bag': str(opts.record) if opts.record else None,
+            'failures': [{'node': n, 'reason': why} for n, why in failures],
             'interrupted': interrupted, 'wall_s': time.monotonic() - t0}
 
 
@@ -632,7 +638,6 @@ def _cmd_launch(args: Any) -> int:
         lockstep_timeout_s=args.lockstep_timeout_s, external_autopilots=ext,
         verbose=args.verbose, log_dir=Path(args.log_dir) if args.log_dir else None,
         namespace=args.namespace, publish_clock=not args.no_clock,
-        controller=_absolute_controller(args.controller))
         controller=_absolute_controller(args.controller), single_process=args.single_process)
     return run_cli(opts, as_json=args.json)
 

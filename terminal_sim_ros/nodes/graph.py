@@ -20,6 +20,7 @@ from typing import Any
 
 from terminal_sim_ros.nodes.common import (
     EXIT_CONFIG,
+    ClockGuard,
     NodeConfigError,
     _drain,
     prepare_environment,
@@ -39,7 +40,7 @@ def node_classes() -> dict[str, Any]:
 
 
 def run_graph(names: Sequence[str], params_file: Path, *, verbose: bool = False,
-              tail_s: float = 0.0) -> tuple[dict[str, int], bool]:
+              namespace: str = '', tail_s: float = 0.0) -> tuple[dict[str, int], bool]:
     """Build the nodes ``names`` (in this order, the dynamics node last), spin them on one
     executor until the last one asks to exit, then wind down.
 
@@ -48,6 +49,9 @@ def run_graph(names: Sequence[str], params_file: Path, *, verbose: bool = False,
     is already queued (its ``drain_on_exit_s``), is closed and destroyed; the middleware
     objects are collected before ``rclpy.shutdown()``. As in ``run_node``, the nodes are
     built with the cyclic collector off and the start-up heap is frozen for the spin.
+
+    Every node runs in ``namespace`` (``''``: the root), and each gets its /clock guard
+    (:class:`~terminal_sim_ros.nodes.common.ClockGuard`) before the first spin.
 
     Returns the exit codes by node name (the dynamics node first; a node's own code, 0 when
     it asked for none, 2 for a node that refused its configuration, 1 for one that failed
@@ -64,7 +68,11 @@ def run_graph(names: Sequence[str], params_file: Path, *, verbose: bool = False,
         interrupted['signal'] = signum
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    from terminal_sim_ros.interface.topics import namespace_path
     args = ['terminal-sim', '--ros-args', '--params-file', str(params_file)]
+    ns = namespace_path(namespace)
+    if ns != '/':
+        args += ['-r', f'__ns:={ns}']
     if not verbose:
         args += ['--log-level', 'warn']
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
@@ -84,6 +92,9 @@ def run_graph(names: Sequence[str], params_file: Path, *, verbose: bool = False,
                 traceback.print_exc()
                 codes[name] = 1
                 break
+        for _name, node in nodes:
+            if getattr(node, 'clock_guard', None) is None:
+                node.clock_guard = ClockGuard(node)
         gc.freeze()
         gc.enable()
         if not codes:
