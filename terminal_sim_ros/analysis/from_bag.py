@@ -99,8 +99,9 @@ def analyze_bag(path: str | os.PathLike[str], namespace: str = '') -> BagAnalysi
     """
     from terminal_sim_ros.analysis.metrics import airplane_in
     bag = read_bag(path)
-    if namespace:
-        bag = airplane_in(bag, namespace)
+    if namespace or (T.ODOM not in bag.topics
+                     and any(t.endswith(T.ODOM) for t in bag.topics)):
+        bag = airplane_in(bag, namespace)     # names the bag's airplanes when none is here
     check_contract(bag)
     missing = list(bag.missing)
     warnings = [n for n in bag.notes if n not in bag.missing]

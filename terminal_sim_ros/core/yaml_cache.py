@@ -28,7 +28,8 @@ from typing import Any
 import yaml
 
 from terminal_sim_ros.core import config
-from terminal_sim_ros.core.config import Section, load_versioned
+from terminal_sim_ros.core.config import Section, load_versioned, read_data_bytes
+from terminal_sim_ros.core.errors import ConfigError
 
 _FORMAT = 1
 """Version of the cache entry layout; a change makes every stored entry miss."""
@@ -76,8 +77,8 @@ def load_versioned_cached(path: str | Path, schema_version: int) -> Section:
     Bad files raise the same ConfigError as ``load_versioned`` (a bad file is never stored,
     so it is parsed, and reported, every time)."""
     try:
-        content = Path(path).read_bytes()
-    except OSError:
+        content = read_data_bytes(path)                  # bounded, regular files only
+    except ConfigError:
         return load_versioned(path, schema_version)      # reports the unreadable file
     entry = entry_path(content, schema_version)
     if entry is not None:

@@ -162,14 +162,19 @@ def _scenario(tmp_path: Path, base: str, *, run: str | None = None, **initial: s
 
 def test_history_limit_within_the_validated_ranges(tmp_path: Path,
                                                    capsys: pytest.CaptureFixture[str]) -> None:
-    """dt_s 1e-4 and duration_s 3600 are each in range; their history (3.6e7 rows of 146
-    columns of float64) is 39 GiB: refused with the figure before any allocation."""
+    """dt_s 1e-4 and duration_s 3600 are each in range; their history (3.6e7 rows of the
+    Navion's row of float64) is some 38 GiB: refused with the figure before any allocation."""
+    from terminal_sim_ros.core import layout as L
     path = _scenario(tmp_path, 'crosswind_8mps',
                      run='{dt_s: 0.0001, control_period_s: 0.02, duration_s: 3600}')
     line = _error(capsys, ['sim', str(path)])
-    assert line == (f'terminal-sim: error: {path}: run: a history of 3.6e+07 steps x 146 '
-                    'columns = 39.2 GiB exceeds the 2 GiB limit: shorten duration_s or raise '
-                    'dt_s')
+    # time, state, actuators, outputs, wind and commands of 3 legs and 4 structure points
+    cols = 1 + L.n_state(3) + L.N_ACT + L.n_outputs(3, 4) + L.N_ENV + L.N_ACT
+    gib = 36_000_001 * cols * 8 / 2**30
+    assert 30.0 < gib < 45.0
+    assert line == (f'terminal-sim: error: {path}: run: a history of 3.6e+07 steps x {cols} '
+                    f'columns = {gib:.3g} GiB exceeds the 2 GiB limit: shorten duration_s or '
+                    'raise dt_s')
 
 
 def test_history_limit_arithmetic() -> None:
