@@ -58,7 +58,9 @@ def period_start(k: int, t: float, dt_ctrl: float, x: Arr, act: Arr, env: Arr, p
     from outside, the wind in ``env``. At ``k == 0`` the wind model is evaluated in any
     case, before ``yk``, from the airspeed of the initial outputs ``y``."""
     nx = x.shape[0]
-    yes = True     # a bool, not a literal: one compiled model for every caller
+    # flags of type bool, not literals: numba compiles a callee again for each literal value
+    # it is passed, and the model must be one compilation for every caller
+    yes = bool(True)  # noqa: UP018
     if k == 0:
         wind_step(wparams, wstate, t, x, -x[L.X_P_RWY_M + 2], y[L.Y_AIRSPEED_MPS], 0.0, wout)
         for i in range(L.N_ENV):
@@ -93,7 +95,9 @@ def record_outputs(hist: Arr, k: int, nx: int, act: Arr, y: Arr, env: Arr, cmd: 
     hist[k, o:o + L.N_ACT] = cmd
 
 
-@njit(cache=True, error_model='numpy', inline='always')
+# compiled on its own rather than inlined into run_periods: measured as fast or faster
+# (a summary-only landing 14.0 against 14.4-14.9 ms, the full-history landing the same)
+@njit(cache=True, error_model='numpy')
 def take_steps(k0: int, n: int, t0: float, dt: float, hold_after_stop_s: float, x: Arr,
                act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, y: Arr, events: Arr,
                n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, ycols: IArr,
@@ -106,7 +110,7 @@ def take_steps(k0: int, n: int, t0: float, dt: float, hold_after_stop_s: float, 
     count is that before it).
     """
     nx = x.shape[0]
-    no = False
+    no = bool(False)  # noqa: UP018 - a bool, not a literal (see period_start)
     for k in range(k0, k0 + n):
         t = t0 + k * dt if k > 0 else t0
         hist[k, 0] = t
@@ -132,7 +136,8 @@ def finish_row(k: int, t: float, x: Arr, act: Arr, env: Arr, cmd: Arr, p: Arr,
                aero: AeroArrays, work: Arr, y: Arr, hist: Arr, ycols: IArr) -> None:
     """Step 4: the outputs ``y`` of the last state and row ``k`` of ``hist``."""
     nx = x.shape[0]
-    derivatives(x, act, env, p, aero, work[0:nx], y, True)
+    yes = bool(True)  # noqa: UP018 - a bool, not a literal (see period_start)
+    derivatives(x, act, env, p, aero, work[0:nx], y, yes)
     hist[k, 0] = t
     hist[k, 1:1 + nx] = x
     record_outputs(hist, k, nx, act, y, env, cmd, ycols)
