@@ -37,8 +37,11 @@ MAX_INERTIA_KGM2 = 1.0e9
 """Principal moments of inertia (the NESC brick check case has 2.6e-3 kg m^2, a transport
 about 1e8)."""
 
-MAX_SWEEP_CASES = 1_000_000
-"""Most cases of one sweep (grid or Monte Carlo): a result row each, a landing each."""
+MAX_SWEEP_CASES = 100_000
+"""Most cases of one sweep (grid or Monte Carlo): a result row each, a landing each. A
+landing is a second or so of one core, so this many are a day of a two-core machine; a
+1000 x 1000 grid (a million cases, gigabytes of case dicts and Dask tasks to plan) is a
+slip, refused from the spec's sizes before a case is made."""
 
 MAX_WORKERS = 256
 """Most worker processes a command starts on this machine (a sweep's local cluster, the
