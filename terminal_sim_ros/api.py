@@ -46,7 +46,8 @@ def simulate(scenario: Scenario | str | Path, controller: Controller | None = No
 
 
 def run_sweep(spec: Any, out_dir: str | Path, *, workers: int = 2,
-              scheduler: str | None = None, progress: bool | IO[str] = False) -> Any:
+              scheduler: str | None = None, progress: bool | IO[str] = False,
+              force: bool = False) -> Any:
     """Run a sweep (grid or Monte Carlo) on Dask and write its table to ``out_dir``.
 
     Args:
@@ -56,6 +57,8 @@ def run_sweep(spec: Any, out_dir: str | Path, *, workers: int = 2,
         workers: local worker processes (1: in this process); ignored with ``scheduler``.
         scheduler: the address of a running Dask scheduler.
         progress: where progress goes (True: stderr; False: nowhere; or a stream).
+        force: replace the results of another study (a different spec) in ``out_dir``;
+            without it such a directory is refused (SweepError).
 
     Returns:
         :class:`terminal_sim_ros.study.runner.SweepResult` (``.table`` is a DataFrame).
@@ -64,4 +67,4 @@ def run_sweep(spec: Any, out_dir: str | Path, *, workers: int = 2,
     from terminal_sim_ros.study import run_sweep as _run_sweep
     loaded = load_sweep(spec) if isinstance(spec, str | Path) else spec
     return _run_sweep(loaded, out_dir, scheduler=scheduler, workers=workers,
-                      progress=progress)
+                      progress=progress, force=force)

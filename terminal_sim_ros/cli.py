@@ -23,6 +23,7 @@ from terminal_sim_ros.core import limits as LIM
 from terminal_sim_ros.core.errors import TerminalSimError
 from terminal_sim_ros.jsonout import dumps
 
+EXIT_FAILED_CASES = 1
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 EXIT_INCOMPLETE = 1
@@ -212,12 +213,14 @@ def _workers(value: str) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    """Run a sweep; exit 0 when every case is ok, 1 when any failed (the summary line counts
+    them; the failed rows are in the table), 2 on bad input."""
     from terminal_sim_ros.study import load_sweep, run_sweep
     spec = load_sweep(args.spec)
     args.kept_on_interrupt = ('the cases finished so far are in '
                              f'{Path(args.out) / "results.parquet"}')
     res = run_sweep(spec, args.out, scheduler=args.scheduler, workers=args.workers,
-                    start_method=args.start_method)
+                    start_method=args.start_method, force=args.force)
     t = res.table
     ok = t[t['status'] == 'ok']
     print(f'sweep {spec.name}: {len(t)} cases, {len(ok)} ok, {len(t) - len(ok)} failed; '
@@ -241,7 +244,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
               f'(Wilson score); {m["failed"]} failed, {m["not_stopped"]} not stopped')
         print(f'wrote {res.parquet.with_name("summary.json")}')
     print(f'wrote {res.parquet} and {res.csv}')
-    return 0
+    return EXIT_FAILED_CASES if len(ok) < len(t) else 0
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
@@ -314,7 +317,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser('sweep', help='parametric sweep of landings on Dask',
                        description='Run a sweep (config/sweeps) case by case on a local Dask '
                        'cluster (127.0.0.1) or a given scheduler; resumable: cases with an ok '
-                       'row in OUT/results.parquet are not rerun.')
+                       'row in OUT/results.parquet are not rerun. Exits 0 when every case is '
+                       'ok, 1 when any failed, 2 on bad input or a DIR in use or holding '
+                       'another study.')
     p.add_argument('spec', help='sweep name (config/sweeps) or YAML file')
     p.add_argument('--scheduler', default=None, metavar='ADDRESS',
                    help='address of a running Dask scheduler (default: start a local cluster)')
@@ -327,7 +332,10 @@ def build_parser() -> argparse.ArgumentParser:
                    'interpreters, about 1 s more)')
     p.add_argument('--out', required=True, metavar='DIR',
                    help='results directory (results.parquet, results.csv; summary.json for a '
-                   'Monte Carlo sweep)')
+                   'Monte Carlo sweep; study.json names the study the results belong to)')
+    p.add_argument('--force', action='store_true',
+                   help='replace the results of another study (a different spec) in DIR; '
+                   'without it such a DIR is refused')
     p.set_defaults(func=_cmd_sweep)
     from terminal_sim_ros.launcher import add_launch_subcommand
     add_launch_subcommand(sub, _positive)

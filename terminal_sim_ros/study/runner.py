@@ -6,10 +6,19 @@ instead; ``workers=1`` without a scheduler runs them one by one in this process,
 Dask. The table is rewritten at most once a second while cases finish (and always when the
 sweep stops, for any reason), so a killed sweep keeps all but its last second of finished
 rows; a rerun skips the cases whose id already has an ``ok`` row and reruns the failed and
-missing ones. Rows of cases that are
-not in the current sweep are dropped from the table. A Monte Carlo sweep
-(:mod:`~terminal_sim_ros.study.monte_carlo`) reuses a row only if its sampled inputs are
-the case's, and also writes its exceedance summary to ``DIR/summary.json``.
+missing ones. A Monte Carlo sweep (:mod:`~terminal_sim_ros.study.monte_carlo`) reuses a row
+only if its sampled inputs are the case's, and also writes its exceedance summary to
+``DIR/summary.json``.
+
+Files of ``DIR``: ``study.json`` records the study the results belong to (its name, the
+spec's :func:`~terminal_sim_ros.study.spec.fingerprint` and when it was created); a sweep of
+another spec into that ``DIR`` is refused unless ``force``, which replaces the earlier
+results. ``.lock`` is held (``flock``, exclusive) for the whole run, so a second sweep into
+the same ``DIR`` at the same time is refused instead of overwriting the first one's rows.
+Parquet and CSV are written in one place, from one table, each to a temporary file first,
+then renamed one after the other with Ctrl-C held off, so the two always hold the same rows.
+A sweep of more cases than :data:`~terminal_sim_ros.core.limits.MAX_SWEEP_CASES` is refused
+from the spec's sizes, before a case is made.
 
 Throughput (``bench/bench_sweep.py``): on Dask, each task runs a small batch of cases
 (:func:`batch_size`) and every worker is warmed once (imports, the numba cache) before the
@@ -24,23 +33,29 @@ from __future__ import annotations
 import logging
 import math
 import multiprocessing
+import os
+import signal
 import sys
+import threading
 import time
 import uuid
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
 from terminal_sim_ros import jsonout
 from terminal_sim_ros.blas import one_blas_thread
-from terminal_sim_ros.io_atomic import write_text, write_with
+from terminal_sim_ros.core.limits import check_sweep_cases
+from terminal_sim_ros.io_atomic import atomic_path, write_text
 from terminal_sim_ros.sigint import start_workers_ignoring_sigint
 from terminal_sim_ros.study import grid, monte_carlo
 from terminal_sim_ros.study.errors import SweepError
 from terminal_sim_ros.study.grid import COLUMNS, Case, Row
 from terminal_sim_ros.study.monte_carlo import MonteCarloSpec
-from terminal_sim_ros.study.spec import SweepSpec
+from terminal_sim_ros.study.spec import SweepSpec, fingerprint
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -48,6 +63,8 @@ if TYPE_CHECKING:
 PARQUET_NAME = 'results.parquet'
 CSV_NAME = 'results.csv'
 SUMMARY_NAME = 'summary.json'
+STUDY_NAME = 'study.json'
+LOCK_NAME = '.lock'
 TEXT_COLUMNS = ('case_id', 'status', 'error', 'strikes', 'runway_excursion')
 INT_COLUMNS = ('index', 'turbulence_seed')
 LOOPBACK = '127.0.0.1'
@@ -141,9 +158,111 @@ def read_results(out_dir: str | Path, columns: tuple[str, ...] = COLUMNS
     return table
 
 
+@contextmanager
+def _sigint_held() -> Iterator[None]:
+    """Ctrl-C held off for the block (main thread only): a SIGINT that arrives in it is
+    delivered to the handler it would have gone to when the block ends."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    before = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, before)
+    if caught and callable(before):
+        before(signal.SIGINT, None)
+
+
 def _write(table: pd.DataFrame, parquet: Path, csv: Path) -> None:
-    write_with(parquet, lambda tmp: table.to_parquet(tmp, index=False))
-    write_with(csv, lambda tmp: table.to_csv(tmp, index=False))
+    """Write ``table`` to both results files, the one place they are written: both are
+    filled (temporary files, :func:`~terminal_sim_ros.io_atomic.atomic_path`) before either
+    is renamed, and the renames run back to back with Ctrl-C held off, so a failed write
+    changes neither and an interrupted sweep leaves the two with the same rows."""
+    with _sigint_held(), atomic_path(parquet) as tmp_parquet, atomic_path(csv) as tmp_csv:
+        table.to_parquet(tmp_parquet, index=False)
+        table.to_csv(tmp_csv, index=False)
+
+
+def case_count(spec: SweepSpec | MonteCarloSpec) -> int:
+    """The number of cases of a sweep, from its sizes alone (no case is made)."""
+    if isinstance(spec, MonteCarloSpec):
+        return spec.samples
+    return len(spec.approach_speeds_mps) * len(spec.crosswinds_mps)
+
+
+def check_size(spec: SweepSpec | MonteCarloSpec) -> None:
+    """Refuse a sweep of more than :data:`~terminal_sim_ros.core.limits.MAX_SWEEP_CASES`
+    cases (ConfigError naming the spec file), before its cases are expanded."""
+    key = 'samples' if isinstance(spec, MonteCarloSpec) else 'grid'
+    check_sweep_cases(spec.source, key, case_count(spec))
+
+
+@contextmanager
+def _locked(out: Path) -> Iterator[None]:
+    """Hold ``out/.lock`` (an exclusive ``flock``, which the system drops when this process
+    ends, however it ends) for the block; the lock file holds this process's id. Where
+    there is no ``fcntl`` (Windows) the directory is not locked."""
+    try:
+        import fcntl
+    except ImportError:
+        yield
+        return
+    fd = os.open(out / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors='replace').strip() or 'unknown'
+            raise SweepError(f'{out} is in use by another sweep (pid {holder})') from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f'{os.getpid()}\n'.encode(), 0)
+        yield
+    finally:
+        os.close(fd)
+
+
+def read_study(out_dir: str | Path) -> dict[str, Any] | None:
+    """The study record of ``out_dir`` (``study.json``: ``name``, ``fingerprint``,
+    ``created_utc``), or None if there is none."""
+    path = Path(out_dir) / STUDY_NAME
+    if not path.exists():
+        return None
+    try:
+        record = json.loads(path.read_text(encoding='utf-8'))
+        if not isinstance(record, dict) or not isinstance(record.get('fingerprint'), str):
+            raise ValueError('no fingerprint')
+    except (OSError, ValueError) as err:
+        raise SweepError(f'{path}: not a study record ({err})') from None
+    return record
+
+
+def _claim(out: Path, spec: SweepSpec | MonteCarloSpec, force: bool, parquet: Path,
+           csv: Path, columns: tuple[str, ...]) -> bool:
+    """Make ``out`` this study's (under its lock); True if the earlier rows there are this
+    study's and may be reused.
+
+    The same fingerprint: the study resumes. Another: refused unless ``force``, which
+    replaces the results by an empty table (both files, then the record, so a stop in
+    between leaves no rows under a record they do not belong to). Results without a record
+    (no ``study.json``) are adopted: their rows are reused where their inputs match."""
+    mine = fingerprint(spec)
+    held = read_study(out)
+    if held is not None and held['fingerprint'] == mine:
+        return True
+    if held is not None and not force:
+        raise SweepError(
+            f'{out} holds the results of another study ({held.get("name", "?")}, created '
+            f'{held.get("created_utc", "?")}): give another --out, or --force to replace them')
+    reuse = held is None and not force
+    if not reuse:
+        _write(make_table([], columns), parquet, csv)
+        (out / SUMMARY_NAME).unlink(missing_ok=True)
+    created = datetime.now(UTC).strftime('%Y-%m-%dT%H:%M:%SZ')
+    record = {'name': spec.name, 'fingerprint': mine, 'created_utc': created}
+    write_text(out / STUDY_NAME, json.dumps(record, indent=2) + '\n')
+    return reuse
 
 
 BAR_WIDTH = 30
@@ -177,8 +296,8 @@ def _progress_line(done: int, total: int, row: Row) -> str:
 def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
               scheduler: str | None = None, workers: int = 2, flush_every: int | None = None,
               flush_interval_s: float = FLUSH_INTERVAL_S,
-              progress: bool | IO[str] = True, start_method: str | None = None
-              ) -> SweepResult:
+              progress: bool | IO[str] = True, start_method: str | None = None,
+              force: bool = False) -> SweepResult:
     """Run the cases of ``spec`` not yet done in ``out_dir`` and write the table.
 
     Args:
@@ -193,23 +312,40 @@ def run_sweep(spec: SweepSpec | MonteCarloSpec, out_dir: str | Path, *,
             bar redrawn in place, with the time left, and a line per failed case; else a
             line per finished case.
         start_method: how a local cluster starts its workers (:func:`local_cluster`).
+        force: replace the results of another study in ``out_dir`` (else refused).
 
     Raises:
-        SweepError: bad arguments, an unreadable earlier table, no scheduler.
+        ConfigError: more cases than the limit (:func:`check_size`).
+        SweepError: bad arguments, an unreadable earlier table, no scheduler, ``out_dir``
+            holding another study's results or in use by another sweep.
     """
     if workers < 1:
         raise SweepError(f'workers must be at least 1, got {workers}')
+    check_size(spec)
     t0 = time.perf_counter()
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise SweepError(f'{out}: exists and is not a directory')
     out.mkdir(parents=True, exist_ok=True)
+    with _locked(out):
+        return _run_locked(spec, out, t0, scheduler=scheduler, workers=workers,
+                           flush_every=flush_every, flush_interval_s=flush_interval_s,
+                           progress=progress, start_method=start_method, force=force)
+
+
+def _run_locked(spec: SweepSpec | MonteCarloSpec, out: Path, t0: float, *,
+                scheduler: str | None, workers: int, flush_every: int | None,
+                flush_interval_s: float, progress: bool | IO[str], start_method: str | None,
+                force: bool) -> SweepResult:
+    """:func:`run_sweep` once ``out`` is locked."""
     parquet, csv = out / PARQUET_NAME, out / CSV_NAME
+    columns = monte_carlo.COLUMNS if isinstance(spec, MonteCarloSpec) else grid.COLUMNS
+    reuse = _claim(out, spec, force, parquet, csv, columns)
     cases, run_case, columns, inputs = _design(spec)
     order = [c['case_id'] for c in cases]
     by_id = {c['case_id']: c for c in cases}
     rows: dict[str, Row] = {}
-    earlier = read_results(out, columns)
+    earlier = read_results(out, columns) if reuse else None
     if earlier is not None:
         for rec in earlier.to_dict('records'):
             case = by_id.get(rec['case_id'])

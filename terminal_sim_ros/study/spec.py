@@ -21,8 +21,10 @@ Errors name the file and the key (:class:`~terminal_sim_ros.core.errors.ConfigEr
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -106,3 +108,27 @@ def load_sweep(path_or_name: str | Path) -> SweepSpec | MonteCarloSpec:
     sec.done()
     return SweepSpec(name, str(path), description, str(base.resolve()), technique, from_rad,
                      speeds, crosswinds)
+
+
+FINGERPRINT_OMITS = ('source', 'description')
+"""Spec fields outside a study's fingerprint: where the file lies and its free text do not
+change a case's result."""
+
+
+def fingerprint(spec: SweepSpec | MonteCarloSpec) -> str:
+    """The SHA-256 (hex) of a spec's content: its design and every field that shapes a case
+    (name, base scenario file content, technique, grid values or sampled distributions,
+    seed), in a canonical JSON form (sorted keys, floats written exactly). Two loads of one
+    file, or of a copy elsewhere, give the same fingerprint; any change to a value gives
+    another."""
+    content = {k: v for k, v in asdict(spec).items() if k not in FINGERPRINT_OMITS}
+    # the base scenario by its content: a copy elsewhere is the same base, an edit is not
+    try:
+        content['base_scenario'] = hashlib.sha256(Path(spec.base_scenario).read_bytes()
+                                                  ).hexdigest()
+    except OSError as err:
+        raise ConfigError(spec.source, 'base_scenario', f'cannot read {spec.base_scenario} '
+                          f'({err.strerror})') from None
+    content['design'] = type(spec).__name__
+    text = json.dumps(content, sort_keys=True, separators=(',', ':'), allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()

@@ -66,7 +66,8 @@ def test_ctrl_c_on_a_sweep_keeps_its_finished_rows(tmp_path: Path, workers: str)
     reported = err.count(' ok, wingtip ')
     assert 0 < len(table) < 200 and len(table) == reported
     assert (table['status'] == 'ok').all()
-    assert sorted(p.name for p in out.iterdir()) == ['results.csv', 'results.parquet']
+    assert sorted(p.name for p in out.iterdir()) == \
+        ['.lock', 'results.csv', 'results.parquet', 'study.json']
     # the next run reuses them
     from terminal_sim_ros.study import read_results
     again = read_results(out)
