@@ -215,7 +215,8 @@ def test_grid_sweep_size_is_bounded(tmp_path: Path, capsys: pytest.CaptureFixtur
     spec.write_text(f'schema_version: 1\nname: big\nbase_scenario: '
                     f'{SCENARIOS / "crosswind_8mps.yaml"}\ngrid:\n  approach_speed_mps: '
                     f'[{speeds}]\n  crosswind_mps: [{winds}]\n', encoding='utf-8')
+    from terminal_sim_ros.core.limits import MAX_SWEEP_CASES
     line = _error(capsys, ['sweep', str(spec), '--out', str(tmp_path / 'out')])
     assert line == (f'terminal-sim: error: {spec}: grid: 1,002,001 cases exceed the '
-                    '1,000,000 a sweep may have')
+                    f'{MAX_SWEEP_CASES:,} a sweep may have')
     assert not (tmp_path / 'out').exists()
