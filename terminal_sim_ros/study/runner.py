@@ -30,6 +30,7 @@ about 10 ms).
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 import multiprocessing
