@@ -181,9 +181,11 @@ def _write(table: pd.DataFrame, parquet: Path, csv: Path) -> None:
     filled (temporary files, :func:`~terminal_sim_ros.io_atomic.atomic_path`) before either
     is renamed, and the renames run back to back with Ctrl-C held off, so a failed write
     changes neither and an interrupted sweep leaves the two with the same rows."""
-    with _sigint_held(), atomic_path(parquet) as tmp_parquet, atomic_path(csv) as tmp_csv:
+    # nested, not side by side, so that a failed write is reported against its own file
+    with _sigint_held(), atomic_path(parquet) as tmp_parquet:
         table.to_parquet(tmp_parquet, index=False)
-        table.to_csv(tmp_csv, index=False)
+        with atomic_path(csv) as tmp_csv:
+            table.to_csv(tmp_csv, index=False)
 
 
 def case_count(spec: SweepSpec | MonteCarloSpec) -> int:

@@ -44,12 +44,16 @@ def _interrupt(proc: subprocess.Popen[str], ready: Path | None, wait_s: float
     return proc.communicate(timeout=60)
 
 
+BIG_GRID_CASES = 40 * 50      # far more than any machine lands before the interrupt
+
+
 def _big_grid(tmp_path: Path) -> Path:
     speeds = ', '.join(f'{v:.2f}' for v in np.linspace(30.0, 45.0, 40))
+    winds = ', '.join(f'{v:.3f}' for v in np.linspace(0.0, 12.0, 50))
     spec = tmp_path / 'big.yaml'
     spec.write_text(f'schema_version: 1\nname: big\nbase_scenario: {SCENARIO}\n'
                     f'start_technique: crab\ngrid:\n  approach_speed_mps: [{speeds}]\n'
-                    '  crosswind_mps: [0.0, 3.0, 6.0, 9.0, 12.0]\n', encoding='utf-8')
+                    f'  crosswind_mps: [{winds}]\n', encoding='utf-8')
     return spec
 
 
@@ -64,7 +68,7 @@ def test_ctrl_c_on_a_sweep_keeps_its_finished_rows(tmp_path: Path, workers: str)
                      f'{out / "results.parquet"}')], err
     table = pd.read_parquet(out / 'results.parquet')
     reported = err.count(' ok, wingtip ')
-    assert 0 < len(table) < 200 and len(table) == reported
+    assert 0 < len(table) < BIG_GRID_CASES and len(table) == reported
     assert (table['status'] == 'ok').all()
     assert sorted(p.name for p in out.iterdir()) == \
         ['.lock', 'results.csv', 'results.parquet', 'study.json']
