@@ -567,10 +567,10 @@ class DynamicsNode(Node, ManagedNode):
         self.diag.publish()
         self._wait_acked()
         if self.cfg.summary_file:
-            try:
-                path = Path(self.cfg.summary_file)
-                path.write_text(jsonout.dumps(summary, indent=2) + '\n')
-            except OSError as err:
+            from terminal_sim_ros.io_atomic import WriteError, write_text
+            try:                            # whole or not at all: a reader never sees half
+                write_text(Path(self.cfg.summary_file), jsonout.dumps(summary, indent=2) + '\n')
+            except (OSError, WriteError) as err:
                 self._fail(EXIT_FAILED, f'summary_file: {err}')
                 return
         self.request_exit(EXIT_OK, f'finished t={loop.time_s:.3f} s, {loop.k} steps in '
