@@ -26,6 +26,8 @@ only t, x and the outputs ``y[ycols]`` (a summary-only run,
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 from numba import njit
@@ -40,6 +42,15 @@ from terminal_sim_ros.wind.step import wind_step
 Arr = npt.NDArray[np.float64]
 IArr = npt.NDArray[np.int64]
 
+# Compiler options of the loop: as the model's (core.HOT_PATH), without the numba runtime's
+# reference counting, since these functions only read and write arrays their callers own
+# (rows are copied element by element: a slice assignment would need the runtime). With the
+# counts, every period's call took an increment and a decrement per array argument and
+# view: about a tenth of a landing's time. No fast-math flags: the loop's own arithmetic
+# (the step times) stays as written.
+LOOP: dict[str, Any] = {'cache': True, 'error_model': 'numpy', '_nrt': False}
+LOOP_INLINED: dict[str, Any] = {**LOOP, 'inline': 'always'}
+
 # status of take_steps
 RUNNING = 0
 STOPPED = 1          # the hold after the stop event has elapsed
@@ -50,7 +61,7 @@ LS_STOP_TIME_S = 0   # time of the first stop event, -1 before it
 N_LOOP_STATE = 1
 
 
-@njit(cache=True, error_model='numpy', inline='always')
+@njit(**LOOP_INLINED)
 def period_start(k: int, t: float, dt_ctrl: float, x: Arr, act: Arr, env: Arr, p: Arr,
                  aero: AeroArrays, work: Arr, y: Arr, yk: Arr, wparams: Arr, wstate: Arr,
                  wout: Arr, wind_in_process: bool) -> None:
@@ -75,7 +86,7 @@ def period_start(k: int, t: float, dt_ctrl: float, x: Arr, act: Arr, env: Arr, p
             env[i] = wout[i]
 
 
-@njit(cache=True, error_model='numpy', inline='always')
+@njit(**LOOP_INLINED)
 def record_outputs(hist: Arr, k: int, nx: int, act: Arr, y: Arr, env: Arr, cmd: Arr,
                    ycols: IArr) -> None:
     """Row ``k`` of ``hist`` after its time and state: act, y, env and cmd, or, with
@@ -86,18 +97,21 @@ def record_outputs(hist: Arr, k: int, nx: int, act: Arr, y: Arr, env: Arr, cmd: 
             hist[k, o + j] = y[ycols[j]]
         return
     ny = y.shape[0]
-    hist[k, o:o + L.N_ACT] = act
+    for i in range(L.N_ACT):
+        hist[k, o + i] = act[i]
     o += L.N_ACT
-    hist[k, o:o + ny] = y
+    for i in range(ny):
+        hist[k, o + i] = y[i]
     o += ny
-    hist[k, o:o + L.N_ENV] = env
+    for i in range(L.N_ENV):
+        hist[k, o + i] = env[i]
     o += L.N_ENV
-    hist[k, o:o + L.N_ACT] = cmd
+    for i in range(L.N_ACT):
+        hist[k, o + i] = cmd[i]
 
 
-# compiled on its own rather than inlined into run_periods: measured as fast or faster
-# (a summary-only landing 14.0 against 14.4-14.9 ms, the full-history landing the same)
-@njit(cache=True, error_model='numpy')
+# compiled on its own rather than inlined into run_periods (measured as fast or faster)
+@njit(**LOOP)
 def take_steps(k0: int, n: int, t0: float, dt: float, hold_after_stop_s: float, x: Arr,
                act: Arr, cmd: Arr, env: Arr, p: Arr, aero: AeroArrays, y: Arr, events: Arr,
                n_events: int, peaks: Arr, work: Arr, ywork: Arr, hist: Arr, ycols: IArr,
@@ -114,7 +128,8 @@ def take_steps(k0: int, n: int, t0: float, dt: float, hold_after_stop_s: float, 
     for k in range(k0, k0 + n):
         t = t0 + k * dt if k > 0 else t0
         hist[k, 0] = t
-        hist[k, 1:1 + nx] = x
+        for i in range(nx):
+            hist[k, 1 + i] = x[i]
         before = n_events
         n_events = step(x, act, cmd, env, p, aero, t, dt, y, events, n_events, peaks, work,
                         ywork, no)
@@ -131,7 +146,7 @@ def take_steps(k0: int, n: int, t0: float, dt: float, hold_after_stop_s: float, 
     return k0 + n, n_events, RUNNING
 
 
-@njit(cache=True, error_model='numpy', inline='always')
+@njit(**LOOP_INLINED)
 def finish_row(k: int, t: float, x: Arr, act: Arr, env: Arr, cmd: Arr, p: Arr,
                aero: AeroArrays, work: Arr, y: Arr, hist: Arr, ycols: IArr) -> None:
     """Step 4: the outputs ``y`` of the last state and row ``k`` of ``hist``."""
@@ -139,11 +154,12 @@ def finish_row(k: int, t: float, x: Arr, act: Arr, env: Arr, cmd: Arr, p: Arr,
     yes = bool(True)  # noqa: UP018 - a bool, not a literal (see period_start)
     derivatives(x, act, env, p, aero, work[0:nx], y, yes)
     hist[k, 0] = t
-    hist[k, 1:1 + nx] = x
+    for i in range(nx):
+        hist[k, 1 + i] = x[i]
     record_outputs(hist, k, nx, act, y, env, cmd, ycols)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(**LOOP)
 def run_periods(k0: int, max_periods: int, begin_first: bool, x: Arr, act: Arr, cmd: Arr,
                 env: Arr, p: Arr, aero: AeroArrays, t0: float, dt: float, n_steps: int,
                 hold_after_stop_s: float, y: Arr, events: Arr, n_events: int, peaks: Arr,
