@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -60,3 +61,40 @@ def wait_until(pred, timeout_s: float, step_s: float = 0.05) -> bool:
             return True
         time.sleep(step_s)
     return bool(pred())
+
+
+class SpinningNode:
+    """A test-side rclpy node in a context of its own, spun by a thread of its own.
+
+    :meth:`open_node` makes the context and the node (and ``lock``, for what the callbacks
+    record); the subclass then makes its publishers, subscriptions and clients;
+    :meth:`start_spinning` adds the node to an executor and starts the thread;
+    :meth:`close_node` stops the thread and frees the executor, the node and the context.
+    """
+
+    def open_node(self, name: str) -> None:
+        import rclpy
+        self.lock = threading.Lock()
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = rclpy.create_node(name, context=self.ctx)
+
+    def start_spinning(self) -> None:
+        from rclpy.executors import SingleThreadedExecutor
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+        self._stop = False
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        while not self._stop:
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def close_node(self, join_s: float = 5.0) -> None:
+        import rclpy
+        self._stop = True
+        self.thread.join(timeout=join_s)
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.ctx)

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import struct
-import threading
 from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
@@ -24,21 +23,19 @@ import pytest
 from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.interface.stamps import sec_nanosec
 
-from ros_graph_helpers import NodeProcess, wait_until
+from ros_graph_helpers import NodeProcess, SpinningNode, wait_until
 
 SCENARIO = 'crosswind_8mps'
 PERIOD_NS = 20_000_000
 
 
-class BestEffortAutopilot:
+class BestEffortAutopilot(SpinningNode):
     """A test-side rclpy node (own context, spinning in a thread) answering each odometry
     with ``command`` stamped as the odometry, published best effort; it stops answering
     after ``answers`` odometries (``None``: never)."""
 
     def __init__(self, command: list[float], answers: int | None = None) -> None:
-        import rclpy
         from nav_msgs.msg import Odometry
-        from rclpy.executors import SingleThreadedExecutor
         from sensor_msgs.msg import JointState
 
         from terminal_sim_ros.core import layout as L
@@ -47,23 +44,13 @@ class BestEffortAutopilot:
         self.command = command
         self.answers = answers
         self.sent = 0
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = rclpy.create_node('best_effort_autopilot', context=self.ctx)
+        self.open_node('best_effort_autopilot')
         self.JointState = JointState
         self.pub = self.node.create_publisher(
             JointState, T.COMMAND, qos_profile(T.Qos(reliability=T.Reliability.BEST_EFFORT)))
         self.node.create_subscription(Odometry, T.ODOM, self._on_odom,
                                       qos_profile(T.SENSOR_QOS), raw=True)
-        self.executor = SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
-        self._stop = False
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        while not self._stop:
-            self.executor.spin_once(timeout_sec=0.02)
+        self.start_spinning()
 
     def _on_odom(self, raw: bytes) -> None:
         if self.answers is not None and self.sent >= self.answers:
@@ -86,11 +73,7 @@ class BestEffortAutopilot:
         return pubs, subs
 
     def close(self) -> None:
-        import rclpy
-        self._stop = True
-        self.thread.join(timeout=5.0)
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.ctx)
+        self.close_node()
 
 
 @pytest.fixture(scope='module')

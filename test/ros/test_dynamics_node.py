@@ -26,7 +26,6 @@ from __future__ import annotations
 import json
 import math
 import struct
-import threading
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
@@ -39,7 +38,7 @@ from terminal_sim_ros.core import layout as L
 from terminal_sim_ros.interface import topics as T
 from terminal_sim_ros.interface.stamps import sec_nanosec
 
-from ros_graph_helpers import HANG_S, NodeProcess, wait_until
+from ros_graph_helpers import HANG_S, NodeProcess, SpinningNode, wait_until
 
 SCENARIO = 'crosswind_8mps'          # control period 0.02 s = 4 steps of 0.005 s
 PARAMS_FILE = Path(__file__).resolve().parents[2] / 'config' / 'ros' / 'dynamics.yaml'
@@ -100,7 +99,7 @@ class Status:
 
 
 @dataclass
-class Peer:
+class Peer(SpinningNode):
     """A test-side rclpy node in its own context: an external autopilot answering odometry,
     a recorder of odometry/clock/diagnostics, and a service client; spins in a thread."""
 
@@ -111,20 +110,15 @@ class Peer:
     statuses: list[Status] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Vector3Stamped
         from nav_msgs.msg import Odometry
-        from rclpy.executors import SingleThreadedExecutor
         from rosgraph_msgs.msg import Clock
         from sensor_msgs.msg import JointState
         from std_srvs.srv import SetBool, Trigger
 
         from terminal_sim_ros.nodes.common import qos_profile
-        self.lock = threading.Lock()
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = rclpy.create_node('test_autopilot', context=self.ctx)
+        self.open_node('test_autopilot')
         q = qos_profile(T.SENSOR_QOS)
         self.JointState = JointState
         self.pub = self.node.create_publisher(JointState, T.COMMAND, q)
@@ -137,15 +131,7 @@ class Peer:
         self.reset_client = self.node.create_client(Trigger, '/dynamics_node/reset')
         self.pause_client = self.node.create_client(SetBool, '/dynamics_node/pause')
         self.Trigger, self.SetBool = Trigger, SetBool
-        self.executor = SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
-        self._stop = False
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        while not self._stop:
-            self.executor.spin_once(timeout_sec=0.02)
+        self.start_spinning()
 
     def _on_odom(self, raw: bytes) -> None:
         stamp = _stamp_of(raw)
@@ -207,11 +193,7 @@ class Peer:
         return self.call(self.reset_client, self.Trigger.Request())
 
     def close(self) -> None:
-        import rclpy
-        self._stop = True
-        self.thread.join(timeout=HANG_S)
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.ctx)
+        self.close_node(HANG_S)
 
 
 @pytest.fixture

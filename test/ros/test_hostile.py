@@ -20,7 +20,6 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -30,39 +29,26 @@ import pytest
 
 from terminal_sim_ros.interface import topics as T
 
-from ros_graph_helpers import NodeProcess, wait_until
+from ros_graph_helpers import NodeProcess, SpinningNode, wait_until
 
 SCENARIO = 'crosswind_8mps'
 FLOOD = 2000                 # spoofed odometry messages sent during the run
 NS = 1_000_000_000
 
 
-class Probe:
+class Probe(SpinningNode):
     """A test-side rclpy node in its own context, spinning in a thread: publishers made on
     demand, every ``/diagnostics`` status kept by node name."""
 
     def __init__(self) -> None:
-        import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
-        from rclpy.executors import SingleThreadedExecutor
 
         from terminal_sim_ros.nodes.common import qos_profile
-        self.lock = threading.Lock()
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = rclpy.create_node('hostile_probe', context=self.ctx)
+        self.open_node('hostile_probe')
         self.qos = qos_profile(T.SENSOR_QOS)
         self.statuses: dict[str, list[tuple[int, str, dict[str, str], int]]] = {}
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, self.qos)
-        self.executor = SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
-        self._stop = False
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        while not self._stop:
-            self.executor.spin_once(timeout_sec=0.02)
+        self.start_spinning()
 
     def _on_diag(self, msg: Any) -> None:
         stamp = msg.header.stamp.sec * NS + msg.header.stamp.nanosec
@@ -91,12 +77,7 @@ class Probe:
             return {lv for lv, *_ in self.statuses.get(name, ())}
 
     def close(self) -> None:
-        import rclpy
-        self._stop = True
-        self.thread.join(timeout=5.0)
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.ctx)
+        self.close_node()
 
 
 @pytest.fixture
