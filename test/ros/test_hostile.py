@@ -29,7 +29,7 @@ import pytest
 
 from terminal_sim_ros.interface import topics as T
 
-from ros_graph_helpers import NodeProcess, SpinningNode, wait_until
+from ros_graph_helpers import HANG_S, NodeProcess, SpinningNode, wait_until
 
 SCENARIO = 'crosswind_8mps'
 FLOOD = 2000                 # spoofed odometry messages sent during the run
@@ -163,7 +163,8 @@ def test_spoofed_odometry_flood_and_wall_clock_command(probe: Probe, tmp_path: P
         bad.pose.pose.orientation.w = 1.0
         unstamped = JointState(name=['throttle'], position=[0.0])      # stamp 0
         # first (the run must still be on when they come) a command stamped with the wall
-        # clock, then the flood
+        # clock, once the dynamics node and the recorder both see the publisher, then the flood
+        assert wait_until(lambda: cmd.get_subscription_count() >= 2, HANG_S)
         wall = JointState()
         wall.header.stamp.sec, wall.header.stamp.nanosec = divmod(time.time_ns(), NS)
         wall.name, wall.position = ['throttle'], [1.0]
